@@ -477,9 +477,12 @@ def test_infeasible_design_is_409_with_binding_constraint_and_limit(
     assert "the largest success radius within the buildable bounds is" in d["message"]
     assert f"(binding there: {d['binding']})" in d["message"]
     assert err.strip() == f"error: {d['message']}"  # the CLI's refusal, word for word
-    # the nearest feasible target is a field: the library's true limit (InfeasibleError.nearest), the
-    # largest success radius any buildable design reaches, the number the message gives
-    assert isinstance(d["nearest"], float) and f"bounds is {d['nearest']:.3f} m" in d["message"]
+    # the hard limit is a field (InfeasibleError.limit): the largest nominal success radius any
+    # buildable design reaches, the number the message gives; the nearest feasible target is the one
+    # at the requested reach probability (0.9 by default), also as the message gives it, and below the limit
+    assert isinstance(d["limit"], float) and f"bounds is {d['limit']:.3f} m" in d["message"]
+    assert isinstance(d["nearest"], float) and f"at that probability is about {d['nearest']:.3f} m" in d["message"]
+    assert d["nearest"] < d["limit"]
     assert not (tmp_path / "x").exists()
 
 

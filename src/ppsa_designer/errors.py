@@ -2,7 +2,9 @@
 
 ``InputError`` (exit 2): the request is malformed; the message names the field, the value and
 what is allowed. ``InfeasibleError`` (exit 3): the request is valid but cannot be met; the
-message names the binding constraint and, where there is one, the nearest feasible request.
+message names the binding constraint and, where there is one, the nearest feasible request
+(``nearest``) and the hard limit behind it (``limit``: for a design at a reach probability, the
+nominal limit, of which the nearest target at that probability is a fraction).
 """
 
 from __future__ import annotations
@@ -64,9 +66,10 @@ class InfeasibleError(PPSAError):
 
     exit_code = 3
 
-    def __init__(self, message: str, *, constraint: str | None = None, nearest: object = None):
+    def __init__(self, message: str, *, constraint: str | None = None, nearest: object = None, limit: object = None):
         self.constraint = constraint
         self.nearest = nearest
+        self.limit = nearest if limit is None else limit
         super().__init__(message)
 
 

@@ -94,6 +94,23 @@ def test_limit_is_never_below_a_design_the_tool_produced():
     assert "out of reach" in str(exc.value) and "binding" in str(exc.value)
 
 
+def test_refusal_at_a_probability_gives_the_nearest_target_at_that_probability():
+    # issue 10/14: a refusal at --confidence 0.9 names two numbers: the hard (nominal) limit and the
+    # largest target estimated reachable at 0.9, which is what a user can ask for instead
+    from ppsa_designer.solver.designer import design_for_goal
+
+    with pytest.raises(InfeasibleError) as exc:
+        design_for_goal(Goal("success_radius", 3.0), Problem(starts=1), confidence=0.9)
+    e = exc.value
+    assert isinstance(e.limit, float) and isinstance(e.nearest, float)
+    assert 0 < e.nearest < e.limit
+    assert f"bounds is {e.limit:.3f} m" in str(e) and f"at that probability is about {e.nearest:.3f} m" in str(e)
+    # without a probability the nearest target is the limit itself
+    with pytest.raises(InfeasibleError) as nominal:
+        design_for_goal(Goal("success_radius", 3.0), Problem(starts=1), confidence=None)
+    assert nominal.value.nearest == nominal.value.limit == pytest.approx(e.limit, rel=1e-9)
+
+
 def test_least_novec_uses_less_novec_than_least_change():
     t = Target("success_radius", PAPER_SUCCESS_RADIUS)
     a = solve(t, SolverConfig(starts=1)).design

@@ -39,12 +39,26 @@ class HitTestResult(TypedDict):
 
 @lru_cache(maxsize=256)
 def _cached_model(design: Design, calibration_json: str, model: str, ambient: float | None) -> SectionModel:
+    return build_section_model(design, _calibration_of(calibration_json), model, ambient_temperature=ambient)
+
+
+@lru_cache(maxsize=16)
+def _calibration_of(calibration_json: str) -> Calibration:
+    """A calibration from its JSON text (the caches' key)."""
     import json
 
     from ppsa_designer.model.calibration import calibration_from_dict
 
-    cal = calibration_from_dict(json.loads(calibration_json))
-    return build_section_model(design, cal, model, ambient_temperature=ambient)
+    return calibration_from_dict(json.loads(calibration_json))
+
+
+def _ambient_key(design: Design, ambient_temperature: float | None) -> float | None:
+    """The cache key of a room temperature: None for the design's own, so that asking with the
+    design's temperature spelled out finds the same entry as asking without it."""
+    if ambient_temperature is None:
+        return None
+    a = float(ambient_temperature)
+    return None if a == design.ambient_temperature_k else a
 
 
 def section_model(
@@ -55,9 +69,7 @@ def section_model(
 ) -> SectionModel:
     """The (cached) tabulated section model of a design."""
     cal = calibration or IDENTITY
-    return _cached_model(
-        design, cal.to_json(), model, None if ambient_temperature is None else float(ambient_temperature)
-    )
+    return _cached_model(design, cal.to_json(), model, _ambient_key(design, ambient_temperature))
 
 
 def lamp_profile(calibration: Calibration | None = None, profile: LampProfile = PAPER_IR) -> LampProfile:
@@ -288,11 +300,22 @@ def success_radius(
     model: str = DEFAULT_MODEL,
     ambient_temperature: float | None = None,
 ) -> float:
-    """Largest hit-test offset [m] that still reaches the target, to 1 mm."""
+    """Largest hit-test offset [m] that still reaches the target, to 1 mm (cached like the section model:
+    the solver's objective, its constraints and the reports ask for the same design's radius)."""
+    cal = calibration or IDENTITY
+    return _cached_success_radius(
+        design, cal.to_json(), float(lamp_scale), model, _ambient_key(design, ambient_temperature)
+    )
+
+
+@lru_cache(maxsize=256)
+def _cached_success_radius(
+    design: Design, calibration_json: str, lamp_scale: float, model: str, ambient: float | None
+) -> float:
     from ppsa_designer.sim.hittest import success_radius as _sr
 
-    cal = calibration or IDENTITY
-    return _sr(section_model(design, cal, model, ambient_temperature), lamp_scale=lamp_scale, calibration=cal)
+    sm = _cached_model(design, calibration_json, model, ambient)
+    return _sr(sm, lamp_scale=lamp_scale, calibration=_calibration_of(calibration_json))
 
 
 def path_peak_flux(

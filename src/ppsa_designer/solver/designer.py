@@ -101,9 +101,20 @@ def _limit_message(
     if probability is not None and required > goal.value:
         msg += (
             f"; a reach probability of {probability:g} needs a nominal {required:.3f} {unit}, so the largest "
-            f"target at that probability is about {goal.value * lim['limit'] / required:.3f} {unit}"
+            f"target at that probability is about {_nearest_at_probability(goal, lim, required):.3f} {unit}"
         )
     return msg
+
+
+def _nearest_at_probability(goal: Goal, lim: dict[str, Any], required: float) -> float:
+    """The largest target reachable at the requested probability, estimated from the nominal limit:
+    the optimiser needed a nominal ``required`` for ``goal.value`` at that probability, and the
+    tolerance model's spread scales with the target (relative tolerances), so the same ratio holds
+    at the limit. An estimate (it is not designed and verified), and the message says "about"."""
+    limit = float(lim["limit"])
+    if goal.kind == "scene" or required <= goal.value:
+        return limit
+    return goal.value * limit / required
 
 
 def design_for_goal(
@@ -148,7 +159,8 @@ def design_for_goal(
             raise InfeasibleError(
                 _limit_message(goal, confidence, lim, required, problem),
                 constraint=", ".join(lim["binding"]) or f"{goal.kind}_reachable",
-                nearest=lim["limit"],
+                nearest=_nearest_at_probability(goal, lim, required) if confidence is not None else lim["limit"],
+                limit=lim["limit"],
             )
         if aim is None:
             break

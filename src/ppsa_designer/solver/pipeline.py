@@ -77,8 +77,9 @@ def design_and_verify(
     """Optimise a design for the target at the reach probability ``confidence`` (designer.py),
     verify it with the forward simulator and a fresh Monte Carlo, report every constraint margin.
 
-    Returns ``feasible`` False with ``message``, ``binding`` and ``limit`` when the target is out of
-    reach (the true limit over the feasible set)."""
+    Returns ``feasible`` False with ``message``, ``binding``, ``limit`` (the true nominal limit over
+    the feasible set) and ``nearest`` (the largest target estimated reachable at ``confidence``;
+    the limit itself without one) when the target is out of reach."""
     from ppsa_designer.model.section import MODELS
 
     if model not in MODELS:  # before the search, which would read a refusal as "out of reach"
@@ -90,7 +91,8 @@ def design_and_verify(
             "feasible": False,
             "message": str(exc),
             "binding": exc.constraint,
-            "limit": exc.nearest,
+            "nearest": exc.nearest,
+            "limit": exc.limit,
             "target": target.to_dict(),
         }
     design = out["design"]
@@ -319,7 +321,12 @@ def run_design(
     staged = OutputFolder(out, force=force, default=f"design-{design_name(target)}", inputs=inputs)
     result = design_and_verify(target, config, calibration, model, growth_speed, confidence)
     if not result["feasible"]:
-        raise InfeasibleError(result["message"], constraint=result.get("binding"), nearest=result.get("limit"))
+        raise InfeasibleError(
+            result["message"],
+            constraint=result.get("binding"),
+            nearest=result.get("nearest", result.get("limit")),
+            limit=result.get("limit"),
+        )
     if tolerance_samples is not None:
         from ppsa_designer.solver.robustness import robustness
 

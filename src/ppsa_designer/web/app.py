@@ -85,10 +85,22 @@ def input_error(exc: L.InputError, scope: tuple[str, ...] = (), folder: Path | N
     return WebError(422, {"detail": [{"loc": loc, "msg": msg, "type": "value_error", "field": key}]})
 
 
-def infeasible(message: str, binding: str | None, nearest: Any = None, **extra: Any) -> WebError:
-    """HTTP 409: the binding constraint and the nearest feasible target (``nearest``, where the library
-    gives one: the true limit of a design request, the check's limit)."""
-    return WebError(409, {"detail": {"message": message, "binding": binding, "nearest": nearest, **extra}})
+def infeasible(message: str, binding: str | None, nearest: Any = None, limit: Any = None, **extra: Any) -> WebError:
+    """HTTP 409: the binding constraint, the nearest feasible target (``nearest``, where the library
+    gives one: for a design at a reach probability the estimated largest target at that probability,
+    else the true limit; the check's limit) and the hard limit behind it (``limit``: the largest
+    nominal target any buildable design reaches)."""
+    body = {"message": message, "binding": binding, "nearest": nearest, "limit": nearest if limit is None else limit}
+    return WebError(409, {"detail": {**body, **extra}})
+
+
+def _number(value: Any) -> float | None:
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+
+
+def infeasible_of(exc: L.InfeasibleError) -> WebError:
+    """HTTP 409 for a library refusal (:func:`infeasible`)."""
+    return infeasible(str(exc), exc.constraint, _number(exc.nearest), _number(exc.limit))
 
 
 @contextlib.contextmanager
@@ -99,8 +111,7 @@ def fields(*scope: str, folder: Path | None = None) -> Iterator[None]:
     except L.InputError as exc:
         raise input_error(exc, scope, folder) from None
     except L.InfeasibleError as exc:
-        nearest = exc.nearest if isinstance(exc.nearest, (int, float)) else None
-        raise infeasible(str(exc), exc.constraint, nearest) from None
+        raise infeasible_of(exc) from None
 
 
 @contextlib.contextmanager
@@ -465,7 +476,7 @@ def create_app(workers: int = DEFAULT_WORKERS) -> FastAPI:
 
     @app.exception_handler(L.InfeasibleError)
     async def _infeasible(request: Request, exc: L.InfeasibleError) -> JSONResponse:
-        err = infeasible(str(exc), exc.constraint, exc.nearest if isinstance(exc.nearest, (int, float)) else None)
+        err = infeasible_of(exc)
         return JSONResponse(err.body, status_code=err.status)
 
     @app.exception_handler(RequestValidationError)
@@ -867,7 +878,9 @@ def create_app(workers: int = DEFAULT_WORKERS) -> FastAPI:
 def job_error(err: dict[str, Any], result: Any = None) -> WebError:
     """The HTTP error for an error a worker process reported (worker._error)."""
     if err.get("kind") == "infeasible":
-        return infeasible(err.get("message", ""), err.get("binding"), err.get("nearest"), result=result)
+        return infeasible(
+            err.get("message", ""), err.get("binding"), err.get("nearest"), err.get("limit"), result=result
+        )
     if err.get("kind") == "input":
         key = _key(err.get("field", ""))
         return WebError(

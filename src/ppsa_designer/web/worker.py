@@ -51,7 +51,7 @@ def _error(exc: BaseException) -> dict[str, Any]:
             "kind": "infeasible",
             "binding": exc.constraint,
             "nearest": exc.nearest if isinstance(exc.nearest, (int, float)) else None,
-            "limit": exc.nearest if isinstance(exc.nearest, (int, float)) else None,
+            "limit": exc.limit if isinstance(exc.limit, (int, float)) else None,
             "message": str(exc),
         }
     return {"kind": "internal", "message": f"{type(exc).__name__}: {exc}"}
