@@ -618,6 +618,42 @@ def performance(
     }
 
 
+def scene_robot_reached(
+    design: Design,
+    scene: Scene,
+    robot: int,
+    calibration: Calibration | None = None,
+    model: str = DEFAULT_MODEL,
+    *,
+    flux_gain: ArrayLike,
+    flux_offset: ArrayLike | None = None,
+    bend_gain: ArrayLike | None = None,
+) -> BoolArray:
+    """Whether copies of robot ``robot`` of the scene, built to ``design``, reach the scene's target:
+    one copy per entry of ``flux_gain``, each grown with its own perturbation (flux gain, flux
+    offset [W/m^2], bend gain; engine.simulate_batch) in one batch. The solver's scene margin and the
+    scene Monte Carlo both ask this."""
+    from ppsa_designer.sim.engine import LampArrays, simulate_batch
+
+    cal = calibration or IDENTITY
+    r = scene.robots[robot]
+    gains = np.asarray(flux_gain, dtype=float)
+    res = simulate_batch(
+        section_model(design, cal, model),
+        np.tile(np.asarray(r.base_m, float), (gains.size, 1)),
+        np.asarray(r.heading, float),
+        r.length_m,
+        LampArrays.from_lamps(scene.lamps, flux_scale=cal.flux_scale, flux_fit=cal.flux_fit),
+        target=scene.target,
+        obstacles=scene.obstacles,
+        shading=scene.shading,
+        flux_gain=gains,
+        flux_offset=flux_offset,
+        bend_gain=bend_gain,
+    )
+    return np.asarray(res.reached, bool)
+
+
 def simulate_scene(
     scene: Scene, calibration: Calibration | None = None, model: str = DEFAULT_MODEL, record: bool = True
 ) -> list[dict[str, Any]]:
@@ -708,6 +744,7 @@ __all__ = [
     "saturation_curvature",
     "saturation_curvature_paper_circle",
     "section_model",
+    "scene_robot_reached",
     "simulate_scene",
     "success_radius",
 ]

@@ -431,27 +431,10 @@ def scene_flux_margin(
     ln(1 / g*) with g* the least flux gain (on every lamp) from which it reaches, on the run of
     reaching gains through 1 (negative when it misses at the scene's own light: ln of the gain it
     would need). Resolved to ~0.5 % of the gain: 48 gains from 1/4 to 4, then 16 inside the cell."""
-    from ppsa_designer.sim.engine import LampArrays, simulate_batch
-    from ppsa_designer.sim.predict import section_model
-
-    sm = section_model(design, calibration, model)
-    r = scene.robots[robot]
-    lamps = LampArrays.from_lamps(scene.lamps, flux_scale=calibration.flux_scale, flux_fit=calibration.flux_fit)
+    from ppsa_designer.sim.predict import scene_robot_reached
 
     def reached(gains: FloatArray) -> BoolArray:
-        n = len(gains)
-        res = simulate_batch(
-            sm,
-            np.tile(np.asarray(r.base_m, float), (n, 1)),
-            np.asarray(r.heading, float),
-            r.length_m,
-            lamps,
-            target=scene.target,
-            obstacles=scene.obstacles,
-            shading=scene.shading,
-            flux_gain=np.asarray(gains, float),
-        )
-        return res.reached
+        return scene_robot_reached(design, scene, robot, calibration, model, flux_gain=gains)
 
     g = np.exp(np.linspace(math.log(0.25), math.log(4.0), 48))
     hit = reached(g)

@@ -122,27 +122,18 @@ def scene_reached(
     design: Design, scene: Scene, robot: int, pert: dict[str, Any], calibration: Calibration, model: str
 ) -> np.ndarray:
     """Whether each perturbed sample of robot ``robot`` of the scene, built to ``design``, reaches its target."""
-    from ppsa_designer.sim.engine import LampArrays, simulate_batch
-    from ppsa_designer.sim.predict import section_model
+    from ppsa_designer.sim.predict import scene_robot_reached
 
-    sm = section_model(design, calibration, model)
-    r = scene.robots[robot]
-    n = pert["flux_gain"].size
-    lamps = LampArrays.from_lamps(scene.lamps, flux_scale=calibration.flux_scale, flux_fit=calibration.flux_fit)
-    res = simulate_batch(
-        sm,
-        np.tile(np.asarray(r.base_m, float), (n, 1)),
-        np.asarray(r.heading, float),
-        r.length_m,
-        lamps,
-        target=scene.target,
-        obstacles=scene.obstacles,
-        shading=scene.shading,
+    return scene_robot_reached(
+        design,
+        scene,
+        robot,
+        calibration,
+        model,
         flux_gain=pert["flux_gain"],
         flux_offset=pert["flux_offset"],
         bend_gain=pert["bend_gain"],
     )
-    return np.asarray(res.reached, bool)
 
 
 def reach_probability(
