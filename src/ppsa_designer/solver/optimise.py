@@ -23,7 +23,9 @@ differential_evolution would need tens of thousands of evaluations and COBYLA ma
 in 12 dimensions. The integers are searched as integers: each start keeps the base design's pair,
 then the neighbours of the best solution (+-1 in each) are re-optimised from it, warm-started,
 while one improves. The result reports the objective, every constraint margin and each start's
-outcome (the spread shows how global the optimum is).
+outcome (the spread shows how global the optimum is). One case needs no search: with the
+least-change objective, a base design that already meets the goal and every constraint is the
+global minimum (the objective is a sum of squares, 0 there), and it is returned as the only start.
 
 Limits. The largest success radius or saturation curvature is the same optimisation with the goal
 itself as the objective (:func:`performance_limit`), never below the best feasible design any
@@ -859,8 +861,6 @@ def optimise(
     max_iter: int | None = None,
 ) -> Optimum:
     """Minimise the objective over the problem's feasible set (module docstring)."""
-    from scipy.stats import qmc
-
     prob = ev.problem
     n_starts = prob.starts if starts is None else starts
     obj = objective if objective is not None else (lambda e: e.objective)
@@ -873,6 +873,15 @@ def optimise(
     base_eval = ev.evaluate(ev.base)
     if not base_eval.ok:
         raise InfeasibleError("the base design cannot be evaluated by the model", constraint="base")
+    if objective is None and prob.objective == "least_change" and _feasible(base_eval) and base_eval.objective == 0.0:
+        # the base design meets every constraint and the goal: least change is a sum of squares, so
+        # its 0 there is the global minimum and no search can do better (exact, not a heuristic)
+        start = StartResult(
+            "base design (meets the goal: change 0 is the global minimum)", 0.0, True, _worst(base_eval), 0
+        )
+        return _rounded_optimum(ev, base_eval, [start], objective_name or prob.objective)
+    from scipy.stats import qmc
+
     origin = warm if warm is not None else ev.base
     ints0 = ev.ints_of(origin)
     k = len(ev.cont)
@@ -923,18 +932,22 @@ def optimise(
                     best, improved = e, True
         if not improved:
             break
-    # the builder's resolution; if rounding lost feasibility keep the best feasible evaluated design
-    # (finer if the builder's steps cross a constraint the optimum touches)
+    return _rounded_optimum(ev, best, results, objective_name or prob.objective)
+
+
+def _rounded_optimum(ev: Evaluator, best: Evaluation, results: list[StartResult], name: str) -> Optimum:
+    """The optimum at the builder's resolution; if rounding lost feasibility keep the best feasible
+    evaluated design (finer if the builder's steps cross a constraint the optimum touches)."""
     final = best
     for fine in (1.0, 0.1, 0.01):
         try:
-            rounded = ev.evaluate(round_design(best.design, prob.bounds, fine))
+            rounded = ev.evaluate(round_design(best.design, ev.problem.bounds, fine))
         except InputError:
             continue
         if _feasible(rounded) or not _feasible(best):
             final = rounded
             break
-    return Optimum(final, results, ev.evaluations, objective_name or prob.objective)
+    return Optimum(final, results, ev.evaluations, name)
 
 
 def performance_limit(
