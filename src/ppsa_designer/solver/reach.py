@@ -58,11 +58,17 @@ def perturbations(design: Design, calibration: Calibration, model: str, samples:
 
 
 def interval(reached: int, samples: int, level: float = CI_LEVEL) -> tuple[float, float]:
-    """Exact (Clopper-Pearson) interval for a binomial proportion."""
-    from scipy.stats import binomtest
+    """Exact (Clopper-Pearson) interval for a binomial proportion: k of n reached, the bounds are
+    the beta quantiles B(a/2; k, n - k + 1) and B(1 - a/2; k + 1, n - k) with a = 1 - level (0 and
+    1 at k = 0 and k = n), from scipy.special.betaincinv directly (scipy.stats.binomtest finds the
+    same bounds by root finding, to ~1e-12, and costs 0.5 s to import)."""
+    from scipy.special import betaincinv
 
-    ci = binomtest(int(reached), int(samples)).proportion_ci(confidence_level=level, method="exact")
-    return float(ci.low), float(ci.high)
+    k, n = int(reached), int(samples)
+    a = 1.0 - level
+    lo = 0.0 if k == 0 else float(betaincinv(k, n - k + 1, a / 2))
+    hi = 1.0 if k == n else float(betaincinv(k + 1, n - k, 1 - a / 2))
+    return lo, hi
 
 
 def _summary(hits: np.ndarray) -> dict[str, Any]:
