@@ -10,6 +10,10 @@ times are fresh `ppsa-design` processes (median of 3; the largest export once). 
 straight" is the preview of the whole robot laid out straight (what the library draws without a pose;
 not part of export). The paper's design
 is timed the same way for comparison, and each writer's share of the total is printed as a ratio.
+`design --json` is timed three ways: the plain command (the robust design at P = 0.9 for the default
+target, which needs the optimiser's search: issue 10 budgets it 15 s), and for a target the paper's
+robot already meets (0.5 m), with and without `--nominal`: no search, the verifying Monte Carlo and
+the build folder, which is what the 2 s can hold.
 """
 
 from __future__ import annotations
@@ -108,6 +112,13 @@ def main() -> None:
                     ["export", str(path), "--out", "{out}", "--sheet", "2400x1000"], runs=1
                 ),
                 "design --json": wall(["design", "--json", "--out", "{out}"]),
+                # a target the paper's robot already meets: no search (least change 0 is the optimum)
+                "design --success-radius 0.5 --json": wall(
+                    ["design", "--success-radius", "0.5", "--json", "--out", "{out}"]
+                ),
+                "design --success-radius 0.5 --nominal --json": wall(
+                    ["design", "--success-radius", "0.5", "--nominal", "--json", "--out", "{out}"]
+                ),
             }
     if args.json:
         print(json.dumps(res, indent=2))
@@ -123,7 +134,8 @@ def main() -> None:
     if "wall_s" in res:
         print("fresh processes (wall):")
         for name, s in res["wall_s"].items():
-            print(f"  {name:36s} {s:6.2f} s")
+            asked = " (%.2f x the 2 s asked)" % (s / 2.0) if name.startswith("design") else ""
+            print(f"  {name:46s} {s:6.2f} s{asked}")
 
 
 if __name__ == "__main__":
