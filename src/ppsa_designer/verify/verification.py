@@ -34,7 +34,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ParamSpec, Protocol, TypeVar
 
@@ -309,6 +309,56 @@ def curvature_method(ds: Dataset) -> str:
     return "paper_circle"
 
 
+def _errors(st: Mapping[str, float], suffix: str = "") -> dict[str, float]:
+    """The error statistics of a comparison (fitting.error_stats) under the summary's names."""
+    return {f"{k}{suffix}": st[k] for k in ("rmse", "bias", "mae", "max_abs_error")}
+
+
+def _rows(ds: Dataset, columns: Sequence[tuple[str, Any, Callable[[Any], Any]]]) -> tuple[dict[str, Any], ...]:
+    """One dict per measured row: its CSV line, then each (name, values, type) column in order
+    (a column whose values are None is left out)."""
+    cols = [(name, values, kind) for name, values, kind in columns if values is not None]
+    return tuple({"line": ds.line_of(i), **{n: kind(v[i]) for n, v, kind in cols}} for i in range(ds.n))
+
+
+def _result(
+    kind: str,
+    design: Design,
+    ds: Dataset,
+    parts: tuple[dict[str, Any], tuple[dict[str, Any], ...], dict[str, Any]],
+    cal: Calibration,
+    base: Calibration,
+    notes: list[str],
+    axes: tuple[str, str],
+) -> Verification:
+    """The Verification of one dataset: ``parts`` = (summary, rows, curves)."""
+    summary, rows, curves = parts
+    return Verification(
+        kind, design.name, ds.source, summary, rows, curves, cal, base, tuple(notes), ds.comments, dict(zip("xy", axes))
+    )
+
+
+def _scaled(
+    base: Calibration, ds: Dataset, design: Design, name: str, gain: float | None, notes: list[str] | None = None
+) -> Calibration:
+    """``base`` with the gain field ``name`` multiplied by a positive measured-to-predicted ``gain``
+    (unchanged otherwise, with a note when ``notes`` is given)."""
+    if gain is not None and gain > 0:
+        return dataclasses.replace(
+            base, **{name: getattr(base, name) * gain}, source=_source(ds, design, base, {"correction": name})
+        )
+    if notes is not None:
+        notes.append(f"{name} unchanged: no positive measured-to-predicted ratio")
+    return base
+
+
+def _fit_if_varies(notes: list[str], label: str, x: FloatArray, y: FloatArray, x_name: str, y_name: str) -> Any:
+    """A sigmoid fitted to (x, y), or None when y is constant (a prediction with nothing to fit)."""
+    if not np.ptp(y) > 0:
+        return None
+    return _try_fit(notes, label, fitting.fit_sigmoid, x, y, x_name=x_name, y_name=y_name)
+
+
 def _verify_curvature(
     design: Design, ds: Dataset, base: Calibration, tol: dict[str, Any], pr: Predictor
 ) -> Verification:
@@ -340,40 +390,18 @@ def _verify_curvature(
         x_name="distance_m",
         y_name="curvature_per_m",
     )
-    fit_p = (
-        _try_fit(
-            notes,
-            "sigmoid of the predicted curvature",
-            fitting.fit_sigmoid,
-            xg,
-            pg,
-            x_name="distance_m",
-            y_name="predicted curvature_per_m",
-        )
-        if np.ptp(pg) > 0
-        else None
+    fit_p = _fit_if_varies(
+        notes, "sigmoid of the predicted curvature", xg, pg, "distance_m", "predicted curvature_per_m"
     )
     sat_ratio = (fit_m.params["c1"] / fit_p.params["c1"]) if (fit_m and fit_p and fit_p.params["c1"] != 0) else None
-    gain = ratio["ratio_measured_to_predicted"]
-    if gain is not None and gain > 0:
-        cal = dataclasses.replace(
-            base,
-            curvature_gain=base.curvature_gain * gain,
-            source=_source(ds, design, base, {"correction": "curvature_gain"}),
-        )
-    else:
-        cal = base
-        notes.append("curvature_gain unchanged: no positive measured-to-predicted ratio")
+    cal = _scaled(base, ds, design, "curvature_gain", ratio["ratio_measured_to_predicted"], notes)
     p_after = _arr(curvature(design, d, calibration=cal))
     pg_after = _arr(curvature(design, xg, calibration=cal))
     summary = {
         "kind": "curvature",
         "n": ds.n,
         "curvature_method": method,
-        "rmse_per_m": st["rmse"],
-        "bias_per_m": st["bias"],
-        "mae_per_m": st["mae"],
-        "max_abs_error_per_m": st["max_abs_error"],
+        **_errors(st, "_per_m"),
         **ratio,
         "between_trial_std_per_m": _between_trial_std(d, k),
         "refit_measured": fit_m.summary() if fit_m else None,
@@ -386,36 +414,22 @@ def _verify_curvature(
         "rmse_after_calibration_per_m": fitting.error_stats(k, p_after)["rmse"],
         "correction": {"curvature_gain": cal.curvature_gain},
     }
-    rows = []
-    trial = ds["trial"] if ds.has("trial") else None
-    for i in range(ds.n):
-        row = {"line": ds.line_of(i), "distance_m": float(d[i])}
-        if trial is not None:
-            row["trial"] = int(trial[i])
-        row.update(
-            {
-                "curvature_per_m": float(k[i]),
-                "predicted_per_m": float(p[i]),
-                "error_per_m": float(k[i] - p[i]),
-                "calibrated_per_m": float(p_after[i]),
-            }
-        )
-        rows.append(row)
+    rows = _rows(
+        ds,
+        [
+            ("distance_m", d, float),
+            ("trial", ds["trial"] if ds.has("trial") else None, int),
+            ("curvature_per_m", k, float),
+            ("predicted_per_m", p, float),
+            ("error_per_m", k - p, float),
+            ("calibrated_per_m", p_after, float),
+        ],
+    )
     curves = {"predicted": {"x": xg, "y": pg}, "calibrated": {"x": xg, "y": pg_after}}
     if fit_m:
         curves["refit_measured"] = {"x": xg, "y": fitting.sigmoid(xg, **fit_m.params)}
-    return Verification(
-        "curvature",
-        design.name,
-        ds.source,
-        summary,
-        tuple(rows),
-        curves,
-        cal,
-        base,
-        tuple(notes),
-        ds.comments,
-        {"x": "distance_m", "y": "curvature_per_m"},
+    return _result(
+        "curvature", design, ds, (summary, rows, curves), cal, base, notes, ("distance_m", "curvature_per_m")
     )
 
 
@@ -474,6 +488,57 @@ def _solve_flux_scale(
     return math.exp(brentq(radius, a, b, xtol=1e-3))
 
 
+def _hit_test_calibration(
+    pr: Predictor,
+    design: Design,
+    ds: Dataset,
+    base: Calibration,
+    radius: float,
+    bnd: dict[str, Any],
+    notes: list[str],
+) -> tuple[bool, Calibration]:
+    """Whether the predicted success radius lies inside the measured bracket, and the calibration:
+    ``base``, or its flux_scale solved so that the radius lands on the measured boundary (one-sided
+    data: ONE_SIDED_MARGIN beyond the outermost case)."""
+    lo = bnd["reached_max_m"] if bnd["consistent"] else bnd["estimate_m"]
+    hi = bnd["missed_min_m"] if bnd["consistent"] else bnd["estimate_m"]
+    inside = (lo is None or radius > lo) and (hi is None or radius < hi)
+    target = None
+    if not inside:
+        if bnd["estimate_m"] is not None:
+            target = bnd["estimate_m"]
+        elif hi is None:  # every case reached, the model says some miss
+            target = lo * (1.0 + ONE_SIDED_MARGIN)
+        else:  # every case missed, the model says some reach
+            target = hi * (1.0 - ONE_SIDED_MARGIN)
+    scale = _solve_flux_scale(pr, design, base, target, notes) if target is not None else None
+    if scale is None:
+        if target is None:
+            notes.append("the predicted success radius lies within the measured bracket: flux_scale unchanged")
+        return inside, base
+    return inside, dataclasses.replace(
+        base,
+        flux_scale=base.flux_scale * scale,
+        source=_source(ds, design, base, {"correction": "flux_scale", "target_success_radius_m": target}),
+    )
+
+
+def _endpoint_errors(ds: Dataset, end_pred: FloatArray, summary: dict[str, Any]) -> FloatArray | None:
+    """Distance [m] from each measured end point (end_x_m, end_y_m) to the predicted one, with its
+    mean, max and rms added to ``summary``; None when the CSV has no end points."""
+    if not ds.has("end_x_m"):
+        return None
+    end_err: FloatArray = np.hypot(*(np.column_stack([ds["end_x_m"], ds["end_y_m"]]) - end_pred).T)
+    summary.update(
+        {
+            "endpoint_error_mean_m": float(np.mean(end_err)),
+            "endpoint_error_max_m": float(np.max(end_err)),
+            "endpoint_error_rms_m": float(np.sqrt(np.mean(end_err**2))),
+        }
+    )
+    return end_err
+
+
 def _verify_hit_test(
     design: Design, ds: Dataset, base: Calibration, tol: dict[str, Any], min_agreement: float, pr: Predictor
 ) -> Verification:
@@ -491,28 +556,7 @@ def _verify_hit_test(
             f"{bnd['missed_min_m']:g} m): the boundary is the threshold that misclassifies fewest cases "
             f"({bnd['misclassified']})"
         )
-    lo = bnd["reached_max_m"] if bnd["consistent"] else bnd["estimate_m"]
-    hi = bnd["missed_min_m"] if bnd["consistent"] else bnd["estimate_m"]
-    inside = (lo is None or radius > lo) and (hi is None or radius < hi)
-    target = None
-    if not inside:
-        if bnd["estimate_m"] is not None:
-            target = bnd["estimate_m"]
-        elif hi is None:  # every case reached, the model says some miss
-            target = lo * (1.0 + ONE_SIDED_MARGIN)
-        else:  # every case missed, the model says some reach
-            target = hi * (1.0 - ONE_SIDED_MARGIN)
-    scale = _solve_flux_scale(pr, design, base, target, notes) if target is not None else None
-    if scale is None:
-        cal = base
-        if target is None:
-            notes.append("the predicted success radius lies within the measured bracket: flux_scale unchanged")
-    else:
-        cal = dataclasses.replace(
-            base,
-            flux_scale=base.flux_scale * scale,
-            source=_source(ds, design, base, {"correction": "flux_scale", "target_success_radius_m": target}),
-        )
+    inside, cal = _hit_test_calibration(pr, design, ds, base, radius, bnd, notes)
     summary: dict[str, Any] = {
         "kind": "hit_test",
         "n": ds.n,
@@ -525,18 +569,8 @@ def _verify_hit_test(
         "boundary_consistent": bnd["consistent"],
         "predicted_radius_in_bracket": bool(inside),
     }
-    end_err = None
     end_pred = np.asarray(res["end_m"], dtype=float).reshape(-1, 2)
-    if ds.has("end_x_m"):
-        end_meas = np.column_stack([ds["end_x_m"], ds["end_y_m"]])
-        end_err = np.hypot(*(end_meas - end_pred).T)
-        summary.update(
-            {
-                "endpoint_error_mean_m": float(np.mean(end_err)),
-                "endpoint_error_max_m": float(np.max(end_err)),
-                "endpoint_error_rms_m": float(np.sqrt(np.mean(end_err**2))),
-            }
-        )
+    end_err = _endpoint_errors(ds, end_pred, summary)
     ok = summary["agreement"] >= min_agreement - 1e-12
     if end_err is not None:
         ok = ok and summary["endpoint_error_max_m"] <= tol["value"]
@@ -556,45 +590,47 @@ def _verify_hit_test(
             "correction": {"flux_scale": cal.flux_scale},
         }
     )
-    rows = []
-    for i in range(ds.n):
-        row = {
-            "line": ds.line_of(i),
-            "offset_m": float(off[i]),
-            "reached": bool(reached[i]),
-            "predicted_reached": bool(p_reached[i]),
-            "agree": bool(agree[i]),
-        }
-        row.update({"predicted_end_x_m": float(end_pred[i, 0]), "predicted_end_y_m": float(end_pred[i, 1])})
-        if end_err is not None:
-            row.update(
-                {
-                    "end_x_m": float(ds["end_x_m"][i]),
-                    "end_y_m": float(ds["end_y_m"][i]),
-                    "endpoint_error_m": float(end_err[i]),
-                }
-            )
-        rows.append(row)
+    has_end = end_err is not None
+    rows = _rows(
+        ds,
+        [
+            ("offset_m", off, float),
+            ("reached", reached, bool),
+            ("predicted_reached", p_reached, bool),
+            ("agree", agree, bool),
+            ("predicted_end_x_m", end_pred[:, 0], float),
+            ("predicted_end_y_m", end_pred[:, 1], float),
+            ("end_x_m", ds["end_x_m"] if has_end else None, float),
+            ("end_y_m", ds["end_y_m"] if has_end else None, float),
+            ("endpoint_error_m", end_err, float),
+        ],
+    )
+    tip = np.asarray(res["tip_m"], float).reshape(-1, 2)
     curves = {
         "predicted_end": {"x": end_pred[:, 0], "y": end_pred[:, 1]},
-        "predicted_tip": {
-            "x": np.asarray(res["tip_m"], float).reshape(-1, 2)[:, 0],
-            "y": np.asarray(res["tip_m"], float).reshape(-1, 2)[:, 1],
-        },
+        "predicted_tip": {"x": tip[:, 0], "y": tip[:, 1]},
     }
-    return Verification(
-        "hit_test",
-        design.name,
-        ds.source,
-        summary,
-        tuple(rows),
-        curves,
-        cal,
-        base,
-        tuple(notes),
-        ds.comments,
-        {"x": "offset_m", "y": "reached"},
+    return _result("hit_test", design, ds, (summary, rows, curves), cal, base, notes, ("offset_m", "reached"))
+
+
+def _contraction_fit(base: Calibration, ds: Dataset, design: Design, fit_q: Any, notes: list[str]) -> Calibration:
+    """``base`` with the sigmoid refitted to the measured contraction vs flux, when it rises with flux
+    to a contraction below 1 (unchanged otherwise, with the reason in ``notes``)."""
+    if fit_q is None:
+        notes.append("contraction_fit unchanged: no sigmoid could be fitted to these data")
+        return base
+    c = fit_q.params
+    if c["c2"] > 0 and 0 < c["c1"] < 1:
+        return dataclasses.replace(
+            base,
+            contraction_fit={"c1": c["c1"], "c2": c["c2"], "c3": c["c3"]},
+            source=_source(ds, design, base, {"correction": "contraction_fit"}),
+        )
+    notes.append(
+        f"contraction_fit unchanged: the refitted sigmoid (c1 = {c['c1']:.3g}, c2 = {c['c2']:.3g}) "
+        "does not rise with flux to a contraction below 1"
     )
+    return base
 
 
 def _verify_contraction(
@@ -602,19 +638,20 @@ def _verify_contraction(
 ) -> Verification:
     notes: list[str] = []
     xcol = "flux_w_m2" if ds.kind == "contraction_flux" else "distance_m"
+    by_flux = xcol == "flux_w_m2"
     x = ds[xcol]
     g = ds["contraction"]
-    predict_fn = pr.contraction_at_flux if xcol == "flux_w_m2" else pr.contraction_at_distance
+    predict_fn = pr.contraction_at_flux if by_flux else pr.contraction_at_distance
     p = _arr(predict_fn(design, x, calibration=base))
     _check_predictions(p, ds, xcol)
     st = fitting.error_stats(g, p)
     ratio = _ratio_block(g, p, notes)
-    q = x if xcol == "flux_w_m2" else _arr(pr.flux_at_distance(x, calibration=base))
+    q = x if by_flux else _arr(pr.flux_at_distance(x, calibration=base))
     fit_q = _try_fit(
         notes, "sigmoid of contraction vs flux", fitting.fit_sigmoid, q, g, x_name="flux_w_m2", y_name="contraction"
     )
     fit_x = None
-    if xcol == "distance_m":
+    if not by_flux:
         fit_x = _try_fit(
             notes,
             "sigmoid of contraction vs distance",
@@ -626,46 +663,18 @@ def _verify_contraction(
         )
     xg = _grid(x)
     pg = _arr(predict_fn(design, xg, calibration=base))
-    qg = xg if xcol == "flux_w_m2" else _arr(pr.flux_at_distance(xg, calibration=base))
-    fit_p = (
-        _try_fit(
-            notes,
-            "sigmoid of the predicted contraction vs flux",
-            fitting.fit_sigmoid,
-            qg,
-            pg,
-            x_name="flux_w_m2",
-            y_name="predicted contraction",
-        )
-        if np.ptp(pg) > 0
-        else None
+    qg = xg if by_flux else _arr(pr.flux_at_distance(xg, calibration=base))
+    fit_p = _fit_if_varies(
+        notes, "sigmoid of the predicted contraction vs flux", qg, pg, "flux_w_m2", "predicted contraction"
     )
-    cal = base
-    if fit_q is not None:
-        c = fit_q.params
-        if c["c2"] > 0 and 0 < c["c1"] < 1:
-            cal = dataclasses.replace(
-                base,
-                contraction_fit={"c1": c["c1"], "c2": c["c2"], "c3": c["c3"]},
-                source=_source(ds, design, base, {"correction": "contraction_fit"}),
-            )
-        else:
-            notes.append(
-                f"contraction_fit unchanged: the refitted sigmoid (c1 = {c['c1']:.3g}, c2 = {c['c2']:.3g}) "
-                "does not rise with flux to a contraction below 1"
-            )
-    else:
-        notes.append("contraction_fit unchanged: no sigmoid could be fitted to these data")
+    cal = _contraction_fit(base, ds, design, fit_q, notes)
     p_after = _arr(predict_fn(design, x, calibration=cal))
     pg_after = _arr(predict_fn(design, xg, calibration=cal))
     summary = {
         "kind": "contraction",
         "x_column": xcol,
         "n": ds.n,
-        "rmse": st["rmse"],
-        "bias": st["bias"],
-        "mae": st["mae"],
-        "max_abs_error": st["max_abs_error"],
+        **_errors(st),
         **ratio,
         "between_trial_std": _between_trial_std(x, g),
         "refit_measured": fit_q.summary() if fit_q else None,
@@ -676,36 +685,21 @@ def _verify_contraction(
         "rmse_after_calibration": fitting.error_stats(g, p_after)["rmse"],
         "correction": {"contraction_fit": dict(cal.contraction_fit) if cal.contraction_fit else None},
     }
-    rows = []
-    for i in range(ds.n):
-        row = {"line": ds.line_of(i), xcol: float(x[i])}
-        if xcol == "distance_m":
-            row["flux_w_m2"] = float(q[i])
-        row.update(
-            {
-                "contraction": float(g[i]),
-                "predicted": float(p[i]),
-                "error": float(g[i] - p[i]),
-                "calibrated": float(p_after[i]),
-            }
-        )
-        rows.append(row)
+    rows = _rows(
+        ds,
+        [
+            (xcol, x, float),
+            ("flux_w_m2", None if by_flux else q, float),
+            ("contraction", g, float),
+            ("predicted", p, float),
+            ("error", g - p, float),
+            ("calibrated", p_after, float),
+        ],
+    )
     curves = {"predicted": {"x": xg, "y": pg}, "calibrated": {"x": xg, "y": pg_after}}
     if fit_q is not None:
         curves["refit_measured"] = {"x": xg, "y": fitting.sigmoid(qg, **fit_q.params)}
-    return Verification(
-        ds.kind,
-        design.name,
-        ds.source,
-        summary,
-        tuple(rows),
-        curves,
-        cal,
-        base,
-        tuple(notes),
-        ds.comments,
-        {"x": xcol, "y": "contraction"},
-    )
+    return _result(ds.kind, design, ds, (summary, rows, curves), cal, base, notes, (xcol, "contraction"))
 
 
 def _verify_response_time(
@@ -722,15 +716,7 @@ def _verify_response_time(
     # calibration applies) weights every row alike: the mean of measured / predicted, i.e. the gain
     # that minimises the rms *relative* error, with its bootstrap interval.
     ratio = _ratio_block(t / p, np.ones_like(p), notes)
-    gain = ratio["ratio_measured_to_predicted"]
-    if gain is not None and gain > 0:
-        cal = dataclasses.replace(
-            base,
-            response_time_scale=base.response_time_scale * gain,
-            source=_source(ds, design, base, {"correction": "response_time_scale"}),
-        )
-    else:
-        cal = base
+    cal = _scaled(base, ds, design, "response_time_scale", ratio["ratio_measured_to_predicted"])
     xg = _grid(d)
     pg = _arr(pr.response_time(design, xg, calibration=base))
     p_after = _arr(pr.response_time(design, d, calibration=cal))
@@ -739,10 +725,7 @@ def _verify_response_time(
     summary = {
         "kind": "response_time",
         "n": ds.n,
-        "rmse_s": st["rmse"],
-        "bias_s": st["bias"],
-        "mae_s": st["mae"],
-        "max_abs_error_s": st["max_abs_error"],
+        **_errors(st, "_s"),
         "rms_relative_error": rms_rel,
         **ratio,
         "tolerance": tol,
@@ -751,31 +734,20 @@ def _verify_response_time(
         "rms_relative_error_after_calibration": float(np.sqrt(np.mean(((t - p_after) / p_after) ** 2))),
         "correction": {"response_time_scale": cal.response_time_scale},
     }
-    rows = [
-        {
-            "line": ds.line_of(i),
-            "distance_m": float(d[i]),
-            "response_time_s": float(t[i]),
-            "predicted_s": float(p[i]),
-            "error_s": float(t[i] - p[i]),
-            "relative_error": float(rel[i]),
-            "calibrated_s": float(p_after[i]),
-        }
-        for i in range(ds.n)
-    ]
+    rows = _rows(
+        ds,
+        [
+            ("distance_m", d, float),
+            ("response_time_s", t, float),
+            ("predicted_s", p, float),
+            ("error_s", t - p, float),
+            ("relative_error", rel, float),
+            ("calibrated_s", p_after, float),
+        ],
+    )
     curves = {"predicted": {"x": xg, "y": pg}, "calibrated": {"x": xg, "y": pg_after}}
-    return Verification(
-        "response_time",
-        design.name,
-        ds.source,
-        summary,
-        tuple(rows),
-        curves,
-        cal,
-        base,
-        tuple(notes),
-        ds.comments,
-        {"x": "distance_m", "y": "response_time_s"},
+    return _result(
+        "response_time", design, ds, (summary, rows, curves), cal, base, notes, ("distance_m", "response_time_s")
     )
 
 
