@@ -249,17 +249,110 @@ def _source_profile(where: str, source: HeatSource) -> LampProfile:
         raise InputError(exc.field, exc.value, exc.allowed, where=where) from None
 
 
+def _resolve(spec: str, field: str, where: str, base_dir: Path) -> str:
+    """A built-in name as it is, or a referenced file resolved inside ``base_dir``."""
+    if spec in ("paper", "paper-ir", "isotropic"):
+        return spec
+    return str(resolve_reference(spec, base_dir, field, where=where))
+
+
+def _lamp_from_dict(w: str, t: Any, base_dir: Path) -> Lamp:
+    """One [[lamp]] table (``w`` names it in messages)."""
+    t = _keys(
+        w,
+        t,
+        {"position_m", "facing", "model", "scale", "temperature_k", "emissivity", "diameter_m", "irradiance_w_m2"},
+        {"position_m"},
+    )
+    model = t.get("model", "paper-ir")
+    if not isinstance(model, str):
+        raise InputError(
+            "model",
+            model,
+            "must be 'paper-ir', 'isotropic', 'greybody', 'sun' or a lamp-profile JSON path",
+            where=w,
+        )
+    source = _source(w, model, t)
+    if source is not None:
+        profile = _source_profile(w, source)
+    else:
+        for k in ("temperature_k", "emissivity", "diameter_m", "irradiance_w_m2"):
+            if k in t:
+                raise InputError(k, t[k], "belongs to model = 'greybody' or 'sun'", where=w)
+        ref = _resolve(model, "model", w, base_dir)
+        with referenced("model", model, where=w):
+            profile = load_lamp_profile(ref)
+    return Lamp(
+        position_m=_vec(w, "position_m", t["position_m"]),
+        facing=_vec(w, "facing", t.get("facing", [0.0, -1.0]), unit=True),
+        profile=profile,
+        scale=_lamp_scale(w, t.get("scale", 1.0)),
+        source=source,
+    )
+
+
+def _robot_from_dict(w: str, t: Any, base_dir: Path, default_design: Design | None) -> Robot:
+    """One [[robot]] table; its design is ``default_design`` (else the paper's) unless it names one."""
+    t = _keys(w, t, {"base_m", "heading", "length_m", "design"}, {"base_m", "heading", "length_m"})
+    spec = t.get("design")
+    if spec is None:
+        design = default_design if default_design is not None else load_design("paper")
+    elif isinstance(spec, str):
+        ref = _resolve(spec, "design", w, base_dir)
+        with referenced("design", spec, where=w):
+            design = load_design(ref)
+    else:
+        raise InputError("design", spec, "must be 'paper' or a path to a design JSON file", where=w)
+    length = _num(w, "length_m", t["length_m"], positive=True)
+    if length > 50:
+        raise InputError("length_m", length, "must be at most 50 m", where=w)
+    return Robot(
+        base_m=_vec(w, "base_m", t["base_m"]),
+        heading=_vec(w, "heading", t["heading"], unit=True),
+        length_m=length,
+        design=design,
+    )
+
+
+def _target_from_dict(w: str, t: Any) -> Target:
+    """The [target] table."""
+    t = _keys(w, t, {"center_m", "size_m"}, {"center_m", "size_m"})
+    size = _vec(w, "size_m", t["size_m"])
+    if size[0] <= 0 or size[1] <= 0:
+        raise InputError("size_m", list(t["size_m"]), "must be two positive lengths", where=w)
+    return Target(center_m=_vec(w, "center_m", t["center_m"]), size_m=size)
+
+
+def _obstacle_from_dict(w: str, t: Any) -> CircleObstacle | PolygonObstacle:
+    """One [[obstacle]] table: a polygon, or a circle (center and radius)."""
+    t = _keys(w, t, {"center_m", "radius_m", "polygon_m"})
+    if "polygon_m" in t:
+        if "center_m" in t or "radius_m" in t:
+            raise InputError("polygon_m", t["polygon_m"], "give either polygon_m or center_m and radius_m", where=w)
+        pts = t["polygon_m"]
+        if not isinstance(pts, list) or len(pts) < 3:
+            raise InputError("polygon_m", pts, "must be a list of at least three [x, y] points", where=w)
+        verts = tuple(_vec(w, "polygon_m", p) for p in pts)
+        from shapely.geometry import Polygon
+
+        poly = Polygon(verts)
+        if not poly.is_valid or poly.area <= 0:
+            raise InputError("polygon_m", pts, "must be a simple polygon with a positive area", where=w)
+        return PolygonObstacle(vertices_m=verts)
+    if "center_m" not in t or "radius_m" not in t:
+        raise InputError("obstacle", t, "needs center_m and radius_m, or polygon_m", where=w)
+    return CircleObstacle(
+        center_m=_vec(w, "center_m", t["center_m"]),
+        radius_m=_num(w, "radius_m", t["radius_m"], positive=True, extent=True),
+    )
+
+
 def scene_from_dict(
     data: Any, *, base_dir: Path | None = None, where: str = "scene", default_design: Design | None = None
 ) -> Scene:
     """Validate a scene dictionary (the TOML format) and build a :class:`Scene`."""
     data = _keys(where, data, {"lamp", "robot", "target", "obstacle", "shading"})
     base_dir = base_dir or Path.cwd()
-
-    def resolve(spec: str, field: str, w: str) -> str:
-        if spec in ("paper", "paper-ir", "isotropic"):
-            return spec
-        return str(resolve_reference(spec, base_dir, field, where=w))
 
     def count(key: str, raw: Any, limit: str) -> None:
         if isinstance(raw, list):
@@ -271,80 +364,12 @@ def scene_from_dict(
     count("obstacle", data.get("obstacle", []), "MAX_OBSTACLES")
     if not isinstance(lamps_raw, list) or not lamps_raw:
         raise InputError("lamp", lamps_raw, "the scene needs at least one [[lamp]]", where=where)
-    lamps = []
-    for i, t in enumerate(lamps_raw):
-        w = f"{where}: lamp[{i}]"
-        t = _keys(
-            w,
-            t,
-            {"position_m", "facing", "model", "scale", "temperature_k", "emissivity", "diameter_m", "irradiance_w_m2"},
-            {"position_m"},
-        )
-        model = t.get("model", "paper-ir")
-        if not isinstance(model, str):
-            raise InputError(
-                "model",
-                model,
-                "must be 'paper-ir', 'isotropic', 'greybody', 'sun' or a lamp-profile JSON path",
-                where=w,
-            )
-        source = _source(w, model, t)
-        if source is not None:
-            profile = _source_profile(w, source)
-        else:
-            for k in ("temperature_k", "emissivity", "diameter_m", "irradiance_w_m2"):
-                if k in t:
-                    raise InputError(k, t[k], "belongs to model = 'greybody' or 'sun'", where=w)
-            ref = resolve(model, "model", w)
-            with referenced("model", model, where=w):
-                profile = load_lamp_profile(ref)
-        lamps.append(
-            Lamp(
-                position_m=_vec(w, "position_m", t["position_m"]),
-                facing=_vec(w, "facing", t.get("facing", [0.0, -1.0]), unit=True),
-                profile=profile,
-                scale=_lamp_scale(w, t.get("scale", 1.0)),
-                source=source,
-            )
-        )
+    lamps = [_lamp_from_dict(f"{where}: lamp[{i}]", t, base_dir) for i, t in enumerate(lamps_raw)]
     robots_raw = data.get("robot", [])
     if not isinstance(robots_raw, list) or not robots_raw:
         raise InputError("robot", robots_raw, "the scene needs at least one [[robot]]", where=where)
-    robots = []
-    for i, t in enumerate(robots_raw):
-        w = f"{where}: robot[{i}]"
-        t = _keys(w, t, {"base_m", "heading", "length_m", "design"}, {"base_m", "heading", "length_m"})
-        spec = t.get("design")
-        if spec is None:
-            design = default_design if default_design is not None else load_design("paper")
-        elif isinstance(spec, str):
-            ref = resolve(spec, "design", w)
-            with referenced("design", spec, where=w):
-                design = load_design(ref)
-        else:
-            raise InputError("design", spec, "must be 'paper' or a path to a design JSON file", where=w)
-        length = _num(w, "length_m", t["length_m"], positive=True)
-        if length > 50:
-            raise InputError("length_m", length, "must be at most 50 m", where=w)
-        robots.append(
-            Robot(
-                base_m=_vec(w, "base_m", t["base_m"]),
-                heading=_vec(w, "heading", t["heading"], unit=True),
-                length_m=length,
-                design=design,
-            )
-        )
-    target = None
-    if "target" in data:
-        w = f"{where}: target"
-        t = _keys(w, data["target"], {"center_m", "size_m"}, {"center_m", "size_m"})
-        size = _vec(w, "size_m", t["size_m"])
-        if size[0] <= 0 or size[1] <= 0:
-            raise InputError("size_m", list(t["size_m"]), "must be two positive lengths", where=w)
-        target = Target(center_m=_vec(w, "center_m", t["center_m"]), size_m=size)
-    else:
-        target = default_target(lamps[0])
-    obstacles: list[CircleObstacle | PolygonObstacle] = []
+    robots = [_robot_from_dict(f"{where}: robot[{i}]", t, base_dir, default_design) for i, t in enumerate(robots_raw)]
+    target = _target_from_dict(f"{where}: target", data["target"]) if "target" in data else default_target(lamps[0])
     raw_obstacles = data.get("obstacle", []) or []
     if not isinstance(raw_obstacles, list):
         raise InputError("obstacle", raw_obstacles, "must be a list of [[obstacle]] tables", where=where)
@@ -352,31 +377,7 @@ def scene_from_dict(
         len(t["polygon_m"]) for t in raw_obstacles if isinstance(t, dict) and isinstance(t.get("polygon_m"), list)
     )
     limits.check_count("obstacle polygon_m vertices", n_vertices, "MAX_POLYGON_VERTICES", where=where)
-    for i, t in enumerate(raw_obstacles):
-        w = f"{where}: obstacle[{i}]"
-        t = _keys(w, t, {"center_m", "radius_m", "polygon_m"})
-        if "polygon_m" in t:
-            if "center_m" in t or "radius_m" in t:
-                raise InputError("polygon_m", t["polygon_m"], "give either polygon_m or center_m and radius_m", where=w)
-            pts = t["polygon_m"]
-            if not isinstance(pts, list) or len(pts) < 3:
-                raise InputError("polygon_m", pts, "must be a list of at least three [x, y] points", where=w)
-            verts = tuple(_vec(w, "polygon_m", p) for p in pts)
-            from shapely.geometry import Polygon
-
-            poly = Polygon(verts)
-            if not poly.is_valid or poly.area <= 0:
-                raise InputError("polygon_m", pts, "must be a simple polygon with a positive area", where=w)
-            obstacles.append(PolygonObstacle(vertices_m=verts))
-        else:
-            if "center_m" not in t or "radius_m" not in t:
-                raise InputError("obstacle", t, "needs center_m and radius_m, or polygon_m", where=w)
-            obstacles.append(
-                CircleObstacle(
-                    center_m=_vec(w, "center_m", t["center_m"]),
-                    radius_m=_num(w, "radius_m", t["radius_m"], positive=True, extent=True),
-                )
-            )
+    obstacles = [_obstacle_from_dict(f"{where}: obstacle[{i}]", t) for i, t in enumerate(raw_obstacles)]
     shading = data.get("shading", "paper")
     if not isinstance(shading, str) or shading not in SHADING_RULES:
         raise InputError("shading", shading, "must be one of " + ", ".join(SHADING_RULES), where=where)
