@@ -76,24 +76,36 @@ def context(
     bed_problem: str | None = None,
     pose: Any = None,
 ) -> dict[str, Any]:
-    """Everything the checklist templates print (numbers already formatted, mm and mL)."""
+    """Everything the checklist templates print (numbers already formatted, mm and mL): the strip
+    geometry, the bill of materials, the spine and its tube, the quality checks, the weld plan."""
     perf = dict(performance or {})
+    weld_ctx = weld_context(design, plan, bed_m, bed_problem, files or [])
+    ambient_c = perf.get("ambient_c", design.ambient_temperature_k - ZERO_CELSIUS)
+    return {
+        "name": design.name,
+        **_geometry_context(design, layout),
+        **_materials_context(design, layout),
+        **_spine_context(design, pose),
+        **_quality_context(design, perf),
+        "sealer": SEALER,
+        "seal_time": n(SEAL_TIME_S),
+        "lamp": LAMP,
+        "weld": weld_ctx,
+        "file_rows": file_rows(files or [], weld_ctx),
+        "performance": [
+            {"label": label, "value": n(float(perf[key]) * scale, 2), "unit": unit}
+            for key, label, unit, scale in PERFORMANCE_LABELS
+            if key in perf
+        ],
+        "ambient_c": n(float(ambient_c), 1),
+        "lamp_scale": n(float(perf["lamp_scale"]), 2) if "lamp_scale" in perf else None,
+        "files": list(files or []),
+    }
+
+
+def _geometry_context(design: Design, layout: Layout) -> dict[str, Any]:
+    """The strips, pouches and seals [mm], and each strip's place on the spine."""
     to_mm = MM_PER_M
-    n_strips = 2 * design.ppsas_per_side
-    strip_area = design.strip_length_m * design.strip_width_m
-    mylar_area = n_strips * strip_area
-    disc_area = design.pouch_count * math.pi * design.absorber_diameter_m**2 / 4.0
-    novec = ml(design.novec_volume_per_pouch_m3) * design.pouch_count
-    ties = n_strips * (design.pouches_per_ppsa + 1)
-    sheets = {m: layout.sheets_of(m) for m in MATERIAL_NAMES}
-    sheet_area = layout.sheets[0].width_m * layout.sheets[0].height_m
-    qc_distance = perf.get("quality_check_distance_m", PAPER_QC_DISTANCE_M)
-    qc_time = perf.get("response_time_s", PAPER_SINGLE_POUCH_RESPONSE)
-    qc_source = (
-        "predicted for this design"
-        if "response_time_s" in perf
-        else "the paper's single-pouch test (absorber A: 95 s at 0.76 m)"
-    )
     strips = []
     for p in layout.model.strips:
         info = p.info_dict()
@@ -105,27 +117,7 @@ def context(
                 "end": n(float(cast(float, info["spine_end_m"])) * to_mm),
             }
         )
-    pouches = [
-        {"id": f"{side}{k + 1}-{j + 1}", "strip": f"PPSA-{side}{k + 1}", "number": j + 1}
-        for side in SIDES
-        for k in range(design.ppsas_per_side)
-        for j in range(design.pouches_per_ppsa)
-    ]
-    performance_rows = [
-        {"label": label, "value": n(float(perf[key]) * scale, 2), "unit": unit}
-        for key, label, unit, scale in PERFORMANCE_LABELS
-        if key in perf
-    ]
-    ambient_c = perf.get("ambient_c", design.ambient_temperature_k - ZERO_CELSIUS)
-    # the longest the body grows: the paper's hit test grows it up to ROBOT_LENGTH (all of it when it misses
-    # the target), the preview's pose as far as that case went
-    grown = max(grown_length_m(pose) or 0.0, ROBOT_LENGTH)
-    tube_base = max(design.layout_length_m, grown)
-    weld_ctx = weld_context(design, plan, bed_m, bed_problem, files or [])
-    qc_limit = float(qc_time) * (1.0 + RESPONSE_TIME_UNCERTAINTY) if "response_time_s" in perf else float(qc_time)
-    grams_per_pouch = design.novec_volume_per_pouch_m3 * NOVEC7000_LIQUID_DENSITY * 1e3
     return {
-        "name": design.name,
         "strip_length": n(design.strip_length_m * to_mm),
         "strip_width": n(design.strip_width_m * to_mm),
         "folded_width": n(design.strip_width_m / 2 * to_mm),
@@ -139,10 +131,30 @@ def context(
         "ml_per_pouch": n(ml(design.novec_volume_per_pouch_m3), 2),
         "pouches_per_ppsa": design.pouches_per_ppsa,
         "ppsas_per_side": design.ppsas_per_side,
-        "n_strips": n_strips,
+        "n_strips": 2 * design.ppsas_per_side,
         "pouch_count": design.pouch_count,
         "inner_seals": design.pouches_per_ppsa - 1,
         "ties_per_strip": design.pouches_per_ppsa + 1,
+        "strips": strips,
+        "pouches": [
+            {"id": f"{side}{k + 1}-{j + 1}", "strip": f"PPSA-{side}{k + 1}", "number": j + 1}
+            for side in SIDES
+            for k in range(design.ppsas_per_side)
+            for j in range(design.pouches_per_ppsa)
+        ],
+    }
+
+
+def _materials_context(design: Design, layout: Layout) -> dict[str, Any]:
+    """The bill of materials: film, absorber and card sheets, Novec, Spectra and tape."""
+    n_strips = 2 * design.ppsas_per_side
+    mylar_area = n_strips * design.strip_length_m * design.strip_width_m
+    disc_area = design.pouch_count * math.pi * design.absorber_diameter_m**2 / 4.0
+    novec = ml(design.novec_volume_per_pouch_m3) * design.pouch_count
+    ties = n_strips * (design.pouches_per_ppsa + 1)
+    sheets = {m: layout.sheets_of(m) for m in MATERIAL_NAMES}
+    sheet_area = layout.sheets[0].width_m * layout.sheets[0].height_m
+    return {
         "ties": ties,
         "mylar_area": n(mylar_area, 3),
         "mylar_area_scrap": n(mylar_area * (1 + SCRAP_ALLOWANCE), 3),
@@ -151,8 +163,8 @@ def context(
         "mylar_sheets": len(sheets["mylar"]),
         "absorber_sheets": len(sheets["absorber"]),
         "card_sheets": len(sheets["card"]),
-        "sheet_w": n(layout.sheets[0].width_m * to_mm),
-        "sheet_h": n(layout.sheets[0].height_m * to_mm),
+        "sheet_w": n(layout.sheets[0].width_m * MM_PER_M),
+        "sheet_h": n(layout.sheets[0].height_m * MM_PER_M),
         "mylar_use_pct": n(100 * mylar_area / (sheet_area * max(1, len(sheets["mylar"]))), 0),
         "disc_area": n(disc_area, 3),
         "absorber": ABSORBER,
@@ -161,12 +173,22 @@ def context(
         "novec_total_ml": f"{novec * (1 + NOVEC_SPARE_FRACTION):.1f}",
         "novec_spare_pct": n(NOVEC_SPARE_FRACTION * 100, 0),
         "novec_g": n(novec * 1e-6 * NOVEC7000_LIQUID_DENSITY * 1e3, 1),
-        "tie_length": n(TIE_LENGTH_M * to_mm, 0),
+        "tie_length": n(TIE_LENGTH_M * MM_PER_M, 0),
         "spectra_m": n(ties * TIE_LENGTH_M, 2),
         "spectra": SPECTRA,
         "tape_m": n(n_strips * TAPE_LINES_PER_STRIP * design.strip_length_m, 2),
-        "tube_d": n(design.spine_diameter_m * to_mm),
-        "tube_flat": n(math.pi * design.spine_diameter_m / 2 * to_mm),
+    }
+
+
+def _spine_context(design: Design, pose: Any) -> dict[str, Any]:
+    """The LDPE tube: size, the length to buy and the backbone pressure."""
+    # the longest the body grows: the paper's hit test grows it up to ROBOT_LENGTH (all of it when it misses
+    # the target), the preview's pose as far as that case went
+    grown = max(grown_length_m(pose) or 0.0, ROBOT_LENGTH)
+    tube_base = max(design.layout_length_m, grown)
+    return {
+        "tube_d": n(design.spine_diameter_m * MM_PER_M),
+        "tube_flat": n(math.pi * design.spine_diameter_m / 2 * MM_PER_M),
         "tube_wall_um": n(design.spine_wall_m * 1e6),
         "layout_length": n(design.layout_length_m, 3),
         "tube_length": n(tube_base + TUBE_ALLOWANCE_M, 2),
@@ -175,15 +197,24 @@ def context(
         "grown_beyond_strips": bool(grown > design.layout_length_m + 0.005),  # 5 mm: below the printed precision
         "pressure_kpa": n(design.backbone_pressure_pa / 1e3, 2),
         "ppsa_load": n(design.ppsa_load_n, 2),
-        "sealer": SEALER,
-        "seal_time": n(SEAL_TIME_S),
-        "strips": strips,
-        "pouches": pouches,
-        "qc_distance": n(float(qc_distance), 2),
+        "gauge_kpa": n(PRESSURE_GAUGE_RESOLUTION_KPA, 1),
+    }
+
+
+def _quality_context(design: Design, perf: dict[str, Any]) -> dict[str, Any]:
+    """The per-pouch checks: the lamp test's distance and time limit, the fill's weight window, leaks."""
+    qc_time = perf.get("response_time_s", PAPER_SINGLE_POUCH_RESPONSE)
+    predicted = "response_time_s" in perf
+    qc_limit = float(qc_time) * (1.0 + RESPONSE_TIME_UNCERTAINTY) if predicted else float(qc_time)
+    grams_per_pouch = design.novec_volume_per_pouch_m3 * NOVEC7000_LIQUID_DENSITY * 1e3
+    return {
+        "qc_distance": n(float(perf.get("quality_check_distance_m", PAPER_QC_DISTANCE_M)), 2),
         "qc_time": n(float(qc_time), 0),
-        "qc_source": qc_source,
+        "qc_source": "predicted for this design"
+        if predicted
+        else "the paper's single-pouch test (absorber A: 95 s at 0.76 m)",
         "qc_limit": n(qc_limit, 0),
-        "qc_predicted": "response_time_s" in perf,
+        "qc_predicted": predicted,
         "qc_uncertainty_pct": n(RESPONSE_TIME_UNCERTAINTY * 100, 0),
         "paper_times": list(PAPER_TIMES),
         "g_per_pouch": n(grams_per_pouch, 2),
@@ -191,14 +222,6 @@ def context(
         "g_high": n(grams_per_pouch * (1 + NOVEC_MASS_TOLERANCE), 2),
         "g_tol_pct": n(NOVEC_MASS_TOLERANCE * 100, 0),
         "leak_loss_g": n(LEAK_LOSS_G, 2),
-        "gauge_kpa": n(PRESSURE_GAUGE_RESOLUTION_KPA, 1),
-        "lamp": LAMP,
-        "weld": weld_ctx,
-        "file_rows": file_rows(files or [], weld_ctx),
-        "performance": performance_rows,
-        "ambient_c": n(float(ambient_c), 1),
-        "lamp_scale": n(float(perf["lamp_scale"]), 2) if "lamp_scale" in perf else None,
-        "files": list(files or []),
     }
 
 
