@@ -177,11 +177,9 @@ def design_constraints(
     The film checks look at the highest flux on the robot's predicted path: the paper's hit test at
     0.9 x the success radius, or every robot of ``scene``.
     """
-    from ppsa_designer.physics import fluid, heat, transient
     from ppsa_designer.sim import predict
 
     Ta = design.ambient_temperature_k if ambient_temperature is None else ambient_temperature
-    corr = dict(calibration.pouch_correction) or None
     out = [
         make_constraint(
             "room_temperature",
@@ -213,14 +211,45 @@ def design_constraints(
             "lowest growth pressure reported for LDPE vine robots, 11.5 kPa (Agharese and Okamura, arXiv 2306.01166)",
         )
     )
-    # film stress, pressure and seals where the robot meets the most light on its predicted path
     radius_hit = predict.success_radius(design, calibration, lamp_scale, model, Ta)
+    out.extend(_hot_spot_constraints(design, Ta, lamp_scale, calibration, model, scene, radius_hit))
+    strips = 2 * (design.pouch_width_m + design.seal_width_m)  # two folded strips, each W + seal wide
+    out.append(
+        make_constraint(
+            "packing",
+            strips * 1e3,
+            PACKING_FILL * math.pi * design.spine_diameter_m * 1e3,
+            "mm",
+            "upper",
+            "two folded strips on opposite sides must not overlap around the spine's circumference "
+            "(the paper's cover 96 %)",
+        )
+    )
+    out.append(_response_constraint(design, Ta, growth_speed, calibration, model, radius_hit))
+    return out
+
+
+def _hot_spot_constraints(
+    design: Design,
+    Ta: float,
+    lamp_scale: float,
+    calibration: Calibration,
+    model: str,
+    scene: Scene | None,
+    radius_hit: float,
+) -> list[Constraint]:
+    """Film stress, pressure, seals and the Novec fill where the robot meets the most light on its
+    predicted path (the hit test at FILM_CHECK_OFFSET_FRACTION x the success radius, or the scene)."""
+    from ppsa_designer.physics import fluid, heat
+    from ppsa_designer.sim import predict
+
+    corr = dict(calibration.pouch_correction) or None
     peak = predict.path_peak_flux(
         design, calibration, lamp_scale, model, Ta, scene=scene, offset_m=FILM_CHECK_OFFSET_FRACTION * radius_hit
     )
     q_hot = peak["flux_w_m2"]
     gamma_hot = float(predict.contraction_at_flux(design, q_hot, calibration, model, Ta))
-    out.extend(film_constraints(design, q_hot, Ta, correction=corr, contraction=gamma_hot, where=peak["where"]))
+    out = film_constraints(design, q_hot, Ta, correction=corr, contraction=gamma_hot, where=peak["where"])
     t_hot = float(heat.pouch_steady_temperature(q_hot, design, Ta, correction=corr))
     m_fill = float(fluid.novec_mass(design.novec_volume_per_pouch_m3))
     v_max = pouch_max_volume(design)
@@ -236,35 +265,31 @@ def design_constraints(
             f"{FILL_SAFETY_FACTOR:g} (gas law; docs/model.md)",
         )
     )
-    strips = 2 * (design.pouch_width_m + design.seal_width_m)  # two folded strips, each W + seal wide
-    out.append(
-        make_constraint(
-            "packing",
-            strips * 1e3,
-            PACKING_FILL * math.pi * design.spine_diameter_m * 1e3,
-            "mm",
-            "upper",
-            "two folded strips on opposite sides must not overlap around the spine's circumference "
-            "(the paper's cover 96 %)",
-        )
-    )
+    return out
+
+
+def _response_constraint(
+    design: Design, Ta: float, growth_speed: float, calibration: Calibration, model: str, radius_hit: float
+) -> Constraint:
+    """The length grown during one pouch response against the lit stretch of the hit-test path."""
+    from ppsa_designer.physics import transient
+    from ppsa_designer.sim import predict
+
+    corr = dict(calibration.pouch_correction) or None
     q_work = predict.plateau_flux(design, calibration, model, Ta)
     tau = float(transient.response_time(q_work, design, Ta, correction=corr)) * calibration.response_time_scale
     lit = lit_length(RESPONSE_OFFSET_FRACTION * radius_hit, predict.lamp_profile(calibration))
-    out.append(
-        make_constraint(
-            "response_vs_growth",
-            growth_speed * tau * 1e3,
-            lit * 1e3,
-            "mm",
-            "upper",
-            f"length grown during one pouch response ({tau:.0f} s at the design's plateau flux "
-            f"{q_work:.0f} W/m^2, growth {growth_speed * 1e3:g} mm/s) against the stretch of the hit-test "
-            f"path lit at half power or more, at {RESPONSE_OFFSET_FRACTION:g} x the success radius "
-            "(the time-stepped simulator's limits fall at 0.9-1.0 of it: scripts/check_growth_limit.py)",
-        )
+    return make_constraint(
+        "response_vs_growth",
+        growth_speed * tau * 1e3,
+        lit * 1e3,
+        "mm",
+        "upper",
+        f"length grown during one pouch response ({tau:.0f} s at the design's plateau flux "
+        f"{q_work:.0f} W/m^2, growth {growth_speed * 1e3:g} mm/s) against the stretch of the hit-test "
+        f"path lit at half power or more, at {RESPONSE_OFFSET_FRACTION:g} x the success radius "
+        "(the time-stepped simulator's limits fall at 0.9-1.0 of it: scripts/check_growth_limit.py)",
     )
-    return out
 
 
 def lit_length(offset: float, profile: LampProfile) -> float:
