@@ -240,6 +240,48 @@ def _covariance(jac: FloatArray, residuals: FloatArray, dof: int) -> tuple[Float
 # ---- sigmoid ------------------------------------------------------------------------------
 
 
+def _sigmoid_starts(
+    x: FloatArray, y: FloatArray, p0: Sequence[float] | None
+) -> tuple[list[tuple[float, ...]], FloatArray]:
+    """Starting points (c1, c2, c3) of the sigmoid fit, and the constants' scales: the asymptote is the
+    largest response in magnitude (with its sign), the midpoint where the data cross half of it
+    (else the median x), and five steepnesses over the x span (or ``p0`` alone)."""
+    span = float(np.ptp(x))
+    order = np.argsort(x)
+    xs, ys = x[order], y[order]
+    slope_sign = 1.0 if np.corrcoef(x, y)[0, 1] >= 0 else -1.0
+    c1_0 = float(ys[np.argmax(np.abs(ys))])
+    half = 0.5 * c1_0
+    crossing = float(np.median(x))
+    for i in range(len(xs) - 1):
+        a, b = ys[i] - half, ys[i + 1] - half
+        if a == 0:
+            crossing = float(xs[i])
+            break
+        if a * b < 0:
+            crossing = float(xs[i] + (xs[i + 1] - xs[i]) * a / (a - b))
+            break
+    starts: list[tuple[float, ...]] = (
+        [tuple(p0)]
+        if p0 is not None
+        else [
+            (c1_0, slope_sign * k / span, c3)
+            for k in (2.0, 5.0, 12.0, 30.0, 80.0)
+            for c3 in (crossing, float(np.median(x)))
+        ]
+    )
+    return starts, np.array([max(abs(c1_0), 1e-12), 1.0 / span, span])
+
+
+def _poorly_determined(values: Sequence[float], std: FloatArray) -> list[str]:
+    """A warning for each sigmoid constant whose standard deviation exceeds half its value."""
+    return [
+        f"{name} is poorly determined ({name} = {v:.4g} +/- {s:.2g}); add points near the transition"
+        for name, v, s in zip(("c1", "c2", "c3"), values, std)
+        if math.isfinite(s) and v != 0 and s / abs(v) > 0.5
+    ]
+
+
 def fit_sigmoid(
     x: ArrayLike, y: ArrayLike, *, x_name: str = "x", y_name: str = "y", p0: Sequence[float] | None = None
 ) -> FitResult:
@@ -278,32 +320,9 @@ def fit_sigmoid(
         )
     _require_spread(y, y_name, "the sigmoid's height and midpoint")
 
+    starts, scale = _sigmoid_starts(x, y, p0)
     span = float(np.ptp(x))
-    order = np.argsort(x)
-    xs, ys = x[order], y[order]
-    slope_sign = 1.0 if np.corrcoef(x, y)[0, 1] >= 0 else -1.0
-    # the asymptote is the largest response in magnitude, with its sign
-    c1_0 = float(ys[np.argmax(np.abs(ys))])
-    half = 0.5 * c1_0
-    crossing = float(np.median(x))
-    for i in range(len(xs) - 1):
-        a, b = ys[i] - half, ys[i + 1] - half
-        if a == 0:
-            crossing = float(xs[i])
-            break
-        if a * b < 0:
-            crossing = float(xs[i] + (xs[i + 1] - xs[i]) * a / (a - b))
-            break
-    starts = (
-        [tuple(p0)]
-        if p0 is not None
-        else [
-            (c1_0, slope_sign * k / span, c3)
-            for k in (2.0, 5.0, 12.0, 30.0, 80.0)
-            for c3 in (crossing, float(np.median(x)))
-        ]
-    )
-    scale = np.array([max(abs(c1_0), 1e-12), 1.0 / span, span])
+    xs = np.sort(x)
 
     def resid(p: FloatArray) -> FloatArray:
         return sigmoid(x, *p) - y
@@ -350,12 +369,7 @@ def fit_sigmoid(
             constraint="midpoint outside data",
         )
     std = np.sqrt(np.maximum(np.diag(cov), 0.0)) if dof > 0 else np.full(3, math.nan)
-    warnings = []
-    for name, v, s in zip(("c1", "c2", "c3"), (c1, c2, c3), std):
-        if math.isfinite(s) and v != 0 and s / abs(v) > 0.5:
-            warnings.append(
-                f"{name} is poorly determined ({name} = {v:.4g} +/- {s:.2g}); add points near the transition"
-            )
+    warnings = _poorly_determined((c1, c2, c3), std)
     ss_tot = float(np.sum((y - y.mean()) ** 2))
     r2 = 1.0 - float(np.sum(residuals**2)) / ss_tot
     return FitResult(
