@@ -66,6 +66,34 @@ class CalibrationResult:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
+def _plate_data(
+    data: str | Path, form: str, emissivity: float, h: float | None, plate_length_m: float
+) -> tuple[Any, FloatArray, FloatArray]:
+    """The plate CSV after the options are checked: the dataset, plate and room temperatures [K]
+    (InputError naming the option, or the first row whose plate is not above the room)."""
+    if form not in PLATE_FORMS:
+        raise InputError("form", form, "must be 'balance' or 'paper'")
+    if not (0 < emissivity <= 1):
+        raise InputError("emissivity", emissivity, "must be in (0, 1]")
+    if h is not None and not (h > 0):
+        raise InputError("h", h, "must be a positive convection coefficient in W/m^2/K")
+    if not (plate_length_m > 0):
+        raise InputError("plate_length_m", plate_length_m, "must be positive")
+    ds = read_csv(data, expect=("plate",))
+    t_plate = ds["plate_temp_c"] + ZERO_CELSIUS
+    t_amb = ds["ambient_c"] + ZERO_CELSIUS
+    cold = np.flatnonzero(t_plate <= t_amb)
+    if cold.size:
+        i = int(cold[0])
+        raise InputError(
+            "plate_temp_c",
+            float(ds["plate_temp_c"][i]),
+            f"must be above ambient_c ({ds['ambient_c'][i]:g}) for the plate to measure a flux",
+            where=f"{ds.source}, line {ds.line_of(i)}",
+        )
+    return ds, t_plate, t_amb
+
+
 def calibrate_plate(
     data: str | Path,
     *,
@@ -110,26 +138,7 @@ def calibrate_plate(
     >>> round(r.fit.params["c2"], 1), r.lamp_profile["schema"]
     (1.9, 'ppsa-lamp/1')
     """
-    if form not in PLATE_FORMS:
-        raise InputError("form", form, "must be 'balance' or 'paper'")
-    if not (0 < emissivity <= 1):
-        raise InputError("emissivity", emissivity, "must be in (0, 1]")
-    if h is not None and not (h > 0):
-        raise InputError("h", h, "must be a positive convection coefficient in W/m^2/K")
-    if not (plate_length_m > 0):
-        raise InputError("plate_length_m", plate_length_m, "must be positive")
-    ds = read_csv(data, expect=("plate",))
-    t_plate = ds["plate_temp_c"] + ZERO_CELSIUS
-    t_amb = ds["ambient_c"] + ZERO_CELSIUS
-    cold = np.flatnonzero(t_plate <= t_amb)
-    if cold.size:
-        i = int(cold[0])
-        raise InputError(
-            "plate_temp_c",
-            float(ds["plate_temp_c"][i]),
-            f"must be above ambient_c ({ds['ambient_c'][i]:g}) for the plate to measure a flux",
-            where=f"{ds.source}, line {ds.line_of(i)}",
-        )
+    ds, t_plate, t_amb = _plate_data(data, form, emissivity, h, plate_length_m)
     fluxes = {
         f: np.asarray(
             heat.plate_flux(t_plate, t_amb, emissivity=emissivity, h=h, plate_length=plate_length_m, form=f),
