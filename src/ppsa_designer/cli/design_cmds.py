@@ -117,6 +117,11 @@ def design(
         inputs=(config, calibration, scene),
     )
     public = {k: v for k, v in result.items() if not k.startswith("_")}
+    emit(public, as_json, _design_text(public, tgt, scene, samples))
+
+
+def _design_text(public: dict[str, Any], tgt: Any, scene: Path | None, samples: int) -> str:
+    """The text ``design`` prints (without --json): the design, its verification and the solver's evidence."""
     d = public["design"]
     v = public["verified"]
     p = public["reach_probability"]
@@ -141,7 +146,7 @@ def design(
     )
     if "robustness" in public:
         text += "\n" + "\n".join(_robustness_lines(public["robustness"], samples))
-    emit(public, as_json, text)
+    return text
 
 
 @app.command()
