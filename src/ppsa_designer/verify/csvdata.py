@@ -317,6 +317,26 @@ def _parse_cell(text: str, col: Column, *, where: str, line: int, index: int) ->
     return value
 
 
+def _header_names(cells: list[str], stripped: str, expect: Sequence[str] | None, *, where: str) -> list[str]:
+    """The header line's column names, lower case (InputError when the line holds numbers, an empty
+    name or a repeated one)."""
+    if _looks_numeric(cells):
+        raise InputError(
+            "header",
+            stripped,
+            f"is missing: the first line holds numbers; start the file with "
+            f"a header line, one of: {_headers_help(expect or tuple(KINDS))}",
+            where=where,
+        )
+    names = [c.lower() for c in cells]
+    if "" in names:
+        raise InputError("header", stripped, f"has an empty column name (column {names.index('') + 1})", where=where)
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise InputError("header", stripped, f"repeats column {', '.join(dup)}", where=where)
+    return names
+
+
 def parse_csv_text(text: str, *, source: str = "data", expect: Sequence[str] | None = None) -> Dataset:
     """Validate CSV text (see the module docstring) and return its :class:`Dataset`.
 
@@ -356,28 +376,7 @@ def parse_csv_text(text: str, *, source: str = "data", expect: Sequence[str] | N
             raise InputError("line", raw, f"is not valid CSV ({exc})", where=f"{source}, line {lineno}") from None
         cells = [c.strip() for c in cells]
         if header is None:
-            kinds_hint = _headers_help(expect or tuple(KINDS))
-            if _looks_numeric(cells):
-                raise InputError(
-                    "header",
-                    stripped,
-                    f"is missing: the first line holds numbers; start the file with "
-                    f"a header line, one of: {kinds_hint}",
-                    where=f"{source}, line {lineno}",
-                )
-            names = [c.lower() for c in cells]
-            if "" in names:
-                raise InputError(
-                    "header",
-                    stripped,
-                    f"has an empty column name (column {names.index('') + 1})",
-                    where=f"{source}, line {lineno}",
-                )
-            dup = sorted({n for n in names if names.count(n) > 1})
-            if dup:
-                raise InputError(
-                    "header", stripped, f"repeats column {', '.join(dup)}", where=f"{source}, line {lineno}"
-                )
+            names = _header_names(cells, stripped, expect, where=f"{source}, line {lineno}")
             header = names
             header_line = lineno
             continue
