@@ -39,6 +39,54 @@ from ppsa_designer.physics.checks import check_range
 CLOSURE_TOLERANCE = 0.01
 
 
+def _lit_face(
+    design: Any,
+    alpha: float,
+    flux: float | None,
+    irradiance: float | None,
+    source: str,
+    source_temperature: float | None,
+) -> tuple[float, float, Any]:
+    """(paper-scale or lamp-equivalent flux Q [W/m^2], irradiance G [W/m^2], the face's optics) for
+    a flux under the paper's lamp or an irradiance of ``source``."""
+    if flux is not None:
+        Q = float(check_range("flux", flux, 0.0, heat.FLUX_MAX, unit="W/m^2"))
+        return Q, float(optics.irradiance_from_flux(Q)), optics.face_optics(design, alpha, "lamp")
+    G = float(check_range("irradiance", irradiance, 0.0, 2.0 * heat.FLUX_MAX, unit="W/m^2"))
+    face = optics.face_optics(design, alpha, source, source_temperature)
+    Q = float(sources.lamp_equivalent_flux(G, design, alpha, source, source_temperature))
+    if Q > heat.FLUX_MAX:
+        raise InputError(
+            "irradiance", irradiance, f"heats the pouch like more than {heat.FLUX_MAX:g} W/m^2 of the paper's lamp"
+        )
+    return Q, G, face
+
+
+def _pouch_state(T: float, design: Any, F: float, correction: dict[str, float] | None) -> dict[str, Any]:
+    """What the pouch temperature T [K] sets under the tension F [N]: vapour and gauge pressure [Pa],
+    contraction [-], the force held and the blocked force [N] (None when unbounded), film stress [Pa]."""
+    t_lo, t_hi = float(fluid.SATURATION_FIT["Tmin"]), float(fluid.SATURATION_FIT["Tmax"])
+    psat = float(fluid.novec_saturation_pressure(min(max(T, t_lo), t_hi)))
+    gamma = float(vapour.contraction_vs_temperature(T, design, load=F, correction=correction))
+    theta = float(pouch.angle_of_contraction(gamma))
+    m_fill = float(fluid.novec_mass(design.novec_volume_per_pouch_m3))
+    volume = float(pouch.pouch_volume(theta, design.pouch_width_m, design.pouch_length_m))
+    gauge = (
+        float(fluid.pouch_gauge_pressure(T, m_fill, volume)) if volume > 0 else max(psat - ATMOSPHERIC_PRESSURE, 0.0)
+    )
+    force = float(pouch.predict_force(T, gamma, design, correction))
+    blocked = float(pouch.predict_force(T, 0.0, design, correction))
+    radius = design.pouch_length_m / (2.0 * theta) if theta > 0 else math.inf
+    return {
+        "vapour_pressure_pa": psat,
+        "gauge_pressure_pa": gauge,
+        "contraction": gamma,
+        "force_n": force if math.isfinite(force) else None,
+        "blocked_force_n": blocked if math.isfinite(blocked) else None,
+        "film_stress_pa": gauge * radius / design.film_thickness_m if theta > 0 else 0.0,
+    }
+
+
 def pouch_energy_balance(
     design: Any,
     *,
@@ -97,18 +145,7 @@ def pouch_energy_balance(
     alpha = c["absorber_absorptance"]
     Ta = float(heat.resolve_ambient(design, ambient_temperature))
     F = float(vapour.design_load(design, load))
-    if flux is not None:
-        Q = float(check_range("flux", flux, 0.0, heat.FLUX_MAX, unit="W/m^2"))
-        G = float(optics.irradiance_from_flux(Q))
-        face = optics.face_optics(design, alpha, "lamp")
-    else:
-        G = float(check_range("irradiance", irradiance, 0.0, 2.0 * heat.FLUX_MAX, unit="W/m^2"))
-        face = optics.face_optics(design, alpha, source, source_temperature)
-        Q = float(sources.lamp_equivalent_flux(G, design, alpha, source, source_temperature))
-        if Q > heat.FLUX_MAX:
-            raise InputError(
-                "irradiance", irradiance, f"heats the pouch like more than {heat.FLUX_MAX:g} W/m^2 of the paper's lamp"
-            )
+    Q, G, face = _lit_face(design, alpha, flux, irradiance, source, source_temperature)
     A = float(heat.face_area(design))
     q_abs = face.absorbed * G
     T = float(heat.steady_temperature(np.array(q_abs), Ta, design, backing))
@@ -120,20 +157,7 @@ def pouch_energy_balance(
     residual = abs(absorbed["total"] - losses["total"]) / absorbed["total"] if absorbed["total"] > 0 else 0.0
     if residual > CLOSURE_TOLERANCE:  # pragma: no cover - a solver failure, never expected
         raise RuntimeError(f"pouch energy balance did not close: residual {residual:.3g}")
-    # the state the temperature sets
-    t_lo, t_hi = float(fluid.SATURATION_FIT["Tmin"]), float(fluid.SATURATION_FIT["Tmax"])
-    psat = float(fluid.novec_saturation_pressure(min(max(T, t_lo), t_hi)))
-    gamma = float(vapour.contraction_vs_temperature(T, design, load=F, correction=correction))
-    theta = float(pouch.angle_of_contraction(gamma))
-    m_fill = float(fluid.novec_mass(design.novec_volume_per_pouch_m3))
-    volume = float(pouch.pouch_volume(theta, design.pouch_width_m, design.pouch_length_m))
-    gauge = (
-        float(fluid.pouch_gauge_pressure(T, m_fill, volume)) if volume > 0 else max(psat - ATMOSPHERIC_PRESSURE, 0.0)
-    )
-    force = float(pouch.predict_force(T, gamma, design, correction))
-    blocked = float(pouch.predict_force(T, 0.0, design, correction))
-    radius = design.pouch_length_m / (2.0 * theta) if theta > 0 else math.inf
-    stress = gauge * radius / design.film_thickness_m if theta > 0 else 0.0
+    state = _pouch_state(T, design, F, correction)
     tau = float(transient.response_time(Q, design, Ta, load=F, correction=correction, backing=backing))
     return {
         "source": f"greybody at {source_temperature:.1f} K" if source == "greybody" and source_temperature else source,
@@ -150,13 +174,13 @@ def pouch_energy_balance(
         "ambient_c": Ta - ZERO_CELSIUS,
         "temperature_k": T,
         "temperature_c": T - ZERO_CELSIUS,
-        "vapour_pressure_pa": psat,
-        "gauge_pressure_pa": gauge,
-        "contraction": gamma,
+        "vapour_pressure_pa": state["vapour_pressure_pa"],
+        "gauge_pressure_pa": state["gauge_pressure_pa"],
+        "contraction": state["contraction"],
         "load_n": F,
-        "force_n": force if math.isfinite(force) else None,
-        "blocked_force_n": blocked if math.isfinite(blocked) else None,
-        "film_stress_pa": stress,
+        "force_n": state["force_n"],
+        "blocked_force_n": state["blocked_force_n"],
+        "film_stress_pa": state["film_stress_pa"],
         "response_time_s": tau if math.isfinite(tau) else None,
         "backing": backing,
     }
