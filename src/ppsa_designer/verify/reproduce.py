@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from ppsa_designer import constants as C
-from ppsa_designer.model.design import paper_design
+from ppsa_designer.model.design import Design, paper_design
 
 #: Offsets of the hit-test figure [m]: the paper's reached (0.59) and missed (0.74) cases and
 #: others around them.
@@ -21,35 +21,13 @@ HIT_OFFSETS = (0.30, 0.45, 0.59, 0.66, 0.74, 0.90)
 CURVATURE_DISTANCES = tuple(np.round(np.arange(0.20, 1.2001, 0.05), 2))
 
 
-def reproduce(folder: Path | None) -> dict[str, Any]:
-    """Compute the paper's model results; with a folder, also write the figures and summary.json."""
+def _write_figures(folder: Path, design: Design, model: str, hits: Any, radius: float) -> None:
+    """The paper's figures as this tool computes them: flux, contraction and curvature against distance
+    or flux, the hit test's paths and the success circle (PNG files in ``folder``)."""
+    from ppsa_designer import plots
+    from ppsa_designer.model.section import paper_contraction_vs_flux
     from ppsa_designer.sim import predict
     from ppsa_designer.sim.hittest import paper_lamp, paper_target
-
-    design = paper_design()
-    model = "paper"
-    dist = np.array(CURVATURE_DISTANCES)
-    curv = np.asarray(predict.curvature(design, dist, model=model))
-    hits = predict.hit_test(design, np.array(HIT_OFFSETS), model=model, record=True)
-    radius = predict.success_radius(design, model=model)
-    summary = {
-        "curvature_saturation_per_m": predict.saturation_curvature(design, model=model),
-        "curvature_saturation_paper_circle_per_m": predict.saturation_curvature_paper_circle(design, model=model),
-        "success_radius_m": radius,
-        "hit_test": [{"offset_m": float(o), "reached": bool(r)} for o, r in zip(HIT_OFFSETS, hits["reached"])],
-        "curvature_vs_distance": [{"distance_m": float(x), "curvature_per_m": float(k)} for x, k in zip(dist, curv)],
-        "paper": {
-            "curvature_saturation_per_m": C.PAPER_SATURATION_CURVATURE,
-            "reached_offset_m": C.PAPER_HIT_OFFSET_REACHED,
-            "missed_offset_m": C.PAPER_HIT_OFFSET_MISSED,
-        },
-    }
-    if folder is None:
-        return summary
-
-    from ppsa_designer import plots
-    from ppsa_designer.io.jsonfmt import dumps
-    from ppsa_designer.model.section import paper_contraction_vs_flux
 
     xs = np.linspace(0.15, 1.5, 300)
     q = predict.flux_at_distance(xs)
@@ -110,6 +88,35 @@ def reproduce(folder: Path | None) -> dict[str, Any]:
         plots.success_circle_figure(radius, [], [], C.PAPER_HIT_OFFSET_REACHED, C.PAPER_HIT_OFFSET_MISSED),
         folder / "success_circle.png",
     )
+
+
+def reproduce(folder: Path | None) -> dict[str, Any]:
+    """Compute the paper's model results; with a folder, also write the figures and summary.json."""
+    from ppsa_designer.sim import predict
+
+    design = paper_design()
+    model = "paper"
+    dist = np.array(CURVATURE_DISTANCES)
+    curv = np.asarray(predict.curvature(design, dist, model=model))
+    hits = predict.hit_test(design, np.array(HIT_OFFSETS), model=model, record=True)
+    radius = predict.success_radius(design, model=model)
+    summary = {
+        "curvature_saturation_per_m": predict.saturation_curvature(design, model=model),
+        "curvature_saturation_paper_circle_per_m": predict.saturation_curvature_paper_circle(design, model=model),
+        "success_radius_m": radius,
+        "hit_test": [{"offset_m": float(o), "reached": bool(r)} for o, r in zip(HIT_OFFSETS, hits["reached"])],
+        "curvature_vs_distance": [{"distance_m": float(x), "curvature_per_m": float(k)} for x, k in zip(dist, curv)],
+        "paper": {
+            "curvature_saturation_per_m": C.PAPER_SATURATION_CURVATURE,
+            "reached_offset_m": C.PAPER_HIT_OFFSET_REACHED,
+            "missed_offset_m": C.PAPER_HIT_OFFSET_MISSED,
+        },
+    }
+    if folder is None:
+        return summary
+    from ppsa_designer.io.jsonfmt import dumps
+
+    _write_figures(folder, design, model, hits, radius)
     (folder / "summary.json").write_text(dumps(summary), encoding="utf-8")
     return summary
 
