@@ -14,9 +14,13 @@ from ppsa_designer.errors import InputError
 from ppsa_designer.fab.geometry import build_model
 from ppsa_designer.fab.nesting import DEFAULT_SHEET_MM, nest
 from ppsa_designer.fab.units import MM_PER_M
+from ppsa_designer.io.progress import ProgressHook, Stages
 from ppsa_designer.model.design import Design
 
 MAX_KERF_MM = 2.0  # CHOICE: CO2 laser kerfs are 0.1-0.5 mm; 2 mm would mean a wrong unit or a blade
+#: Where each writer starts in the progress of :func:`write_fabrication` (measured on the paper's
+#: robot: pattern files 0.26 s, cut files 0.03 s, weld files 0.13 s, checklists 0.06 s, preview 0.11 s).
+PROGRESS_AT = {"pattern": 0.0, "cut": 0.45, "weld": 0.5, "checklist": 0.75, "preview": 0.85}
 
 
 def check_options(sheet_mm: tuple[float, float], kerf_mm: float, page: str) -> None:
@@ -64,6 +68,7 @@ def write_fabrication(
     pose: Any = None,
     performance: dict[str, Any] | None = None,
     bed_mm: tuple[float, float] | None = None,
+    progress: ProgressHook | None = None,
 ) -> list[str]:
     """Write pattern.dxf/.svg/.pdf, weld.dxf/.svg (+ weld.gcode with microweldr), checklist.md/.html,
     preview.glb/.stl into ``folder``; returns the file names written, in writing order.
@@ -71,7 +76,8 @@ def write_fabrication(
     sheet_mm : stock sheet (width, height) [mm]; kerf_mm : laser kerf [mm], cut outlines are offset
     outward by half of it; page : "a4" or "letter"; pose : a PreviewPose (or compatible values) for
     the preview, None for straight and flat; performance : predicted figures for the checklist;
-    bed_mm : the sealing printer's bed (width along X, depth along Y) [mm], default microweldr's 250 x 220.
+    bed_mm : the sealing printer's bed (width along X, depth along Y) [mm], default microweldr's 250 x 220;
+    progress : a hook (io/progress.py) told as each writer starts.
     Raises InputError for bad options and InfeasibleError for a part bigger than the sheet.
     """
     from ppsa_designer.fab import checklist, cutfiles, dxf, mesh, pdf, svg, weld
@@ -87,18 +93,23 @@ def write_fabrication(
     model = build_model(design, registration_x_m=plan.registration_x_m if plan else ())
     layout = nest(model, sheet_m=(sheet_mm[0] / MM_PER_M, sheet_mm[1] / MM_PER_M), kerf_m=kerf_mm / MM_PER_M)
     written: list[str] = []
+    stages = Stages.of(progress)
+    stages("pattern.dxf, pattern.svg, pattern.pdf", PROGRESS_AT["pattern"])
     dxf.write_pattern_dxf(layout, folder / "pattern.dxf")
     svg.write_pattern_svg(layout, folder / "pattern.svg")
     pdf.write_pattern_pdf(layout, folder / "pattern.pdf", page=page)
     written += ["pattern.dxf", "pattern.svg", "pattern.pdf"]
+    stages("cut files, one DXF and SVG per sheet", PROGRESS_AT["cut"])
     written += cutfiles.write_cut_files(layout, folder)
     if plan is not None:
+        stages("weld.dxf, weld.svg, weld.gcode", PROGRESS_AT["weld"])
         weld.write_weld_dxf(plan, folder / "weld.dxf")
         weld.write_weld_svg(plan, folder / "weld.svg")
         written += ["weld.dxf", "weld.svg"]
         if weld.write_weld_gcode(plan, folder / "weld.gcode"):
             written.append("weld.gcode")
     files = written + ["checklist.md", "checklist.html", "preview.glb", "preview.stl"]
+    stages("checklist.md, checklist.html", PROGRESS_AT["checklist"])
     written += checklist.write_checklists(
         design,
         layout,
@@ -110,9 +121,10 @@ def write_fabrication(
         bed_problem=bed_problem,
         pose=None if pose is None else mesh.as_pose(pose, design),
     )
+    stages("preview.glb, preview.stl", PROGRESS_AT["preview"])
     mesh.write_preview(design, mesh.as_pose(pose, design), folder / "preview.glb", folder / "preview.stl")
     written += ["preview.glb", "preview.stl"]
     return written
 
 
-__all__ = ["MAX_KERF_MM", "check_options", "write_fabrication"]
+__all__ = ["MAX_KERF_MM", "PROGRESS_AT", "check_options", "write_fabrication"]

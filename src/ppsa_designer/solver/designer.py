@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from ppsa_designer.errors import InfeasibleError, InputError
+from ppsa_designer.io.progress import ProgressHook, Stages
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import Design
 from ppsa_designer.solver import reach
@@ -35,6 +36,33 @@ from ppsa_designer.solver.optimise import Evaluator, Goal, Problem, StartResult,
 DEFAULT_CONFIDENCE = 0.9
 #: Optimise-and-check rounds of step 3 (module docstring).
 MAX_ROUNDS = 4
+#: Shares of the progress of :func:`design_for_goal` (CHOICE, from designs for a 0.6 m success
+#: radius at P = 0.9 on the paper's lamp: with 2 starts, step 1 took 0.7 s, the rounds 11.9, 3.3 and
+#: 2.3 s with a design Monte Carlo of 0.6 s each, the fresh Monte Carlo 0.1 s; with 1 start in a
+#: fresh process, step 1 took 1.8 s (the first tabulations), the rounds 6.0, 4.9 and 3.2 s with a
+#: design Monte Carlo of about 1 s): step 1 up to PROGRESS_REQUIREMENT, the rounds up to
+#: PROGRESS_ROUNDS, the fresh Monte Carlo the rest.
+PROGRESS_REQUIREMENT = 0.06
+PROGRESS_ROUNDS = 0.97
+#: The first round's share of the rounds' progress; each later round takes half of what is left
+#: (the last all of it), as the rounds after the first start warm from one design. Within a round
+#: the design Monte Carlo takes the last PROGRESS_CHECK of it (same runs as above).
+PROGRESS_FIRST_ROUND = 0.7
+PROGRESS_CHECK = 0.2
+
+
+def _round_share(rnd: int) -> tuple[float, float]:
+    """The share (low, high) of the rounds' progress that round ``rnd`` (from 0) takes."""
+
+    def edge(r: int) -> float:
+        if r <= 0:
+            return 0.0
+        if r >= MAX_ROUNDS:
+            return 1.0
+        return 1.0 - (1.0 - PROGRESS_FIRST_ROUND) * 0.5 ** (r - 1)
+
+    return edge(rnd), edge(rnd + 1)
+
 
 _WHAT = {
     "success_radius": ("success radius", "m"),
@@ -115,10 +143,15 @@ def design_for_goal(
     confidence: float | None = DEFAULT_CONFIDENCE,
     growth_speed: float | None = None,
     verify_samples: int = reach.VERIFY_SAMPLES,
+    progress: ProgressHook | None = None,
 ) -> dict[str, Any]:
     """Design for a goal (module docstring). Raises InfeasibleError with the limit and the binding
-    constraints when no buildable design meets it."""
+    constraints when no buildable design meets it.
+
+    ``progress``: a hook (io/progress.py) told at each step, each optimiser round, start and
+    iteration, and the Monte Carlos; the fractions rise to 1.0 at the end."""
     confidence = check_confidence(confidence)
+    stages = Stages.of(progress)
     cal = calibration
     ev0 = Evaluator(problem, goal, cal, model, growth_speed)
     base = ev0.base
@@ -126,7 +159,11 @@ def design_for_goal(
     if not base_eval.ok:
         raise InfeasibleError("the base design cannot be evaluated by the model", constraint="base")
     aim = None if confidence is None else reach.design_margin_probability(confidence)
+    if aim is not None:
+        stages(f"optimising: the base design's spread (design Monte Carlo of {reach.DESIGN_SAMPLES} robots)", 0.0)
     required = _requirement(base, goal, aim, cal, model, base_eval.performance)
+    first = PROGRESS_REQUIREMENT if aim is not None else 0.0
+    rounds_part = stages.part(first, PROGRESS_ROUNDS)
     warm = None
     rounds = []
     opt = None
@@ -135,7 +172,14 @@ def design_for_goal(
     evaluations = 0
     for rnd in range(MAX_ROUNDS):
         ev = Evaluator(problem, goal, cal, model, growth_speed, required=required)
-        opt = optimise(ev, warm=warm, starts=None if warm is None else 1)
+        # with no reach probability there is one round
+        this = rounds_part.part(*(_round_share(rnd) if aim is not None else (0.0, 1.0)))
+        opt = optimise(
+            ev,
+            warm=warm,
+            starts=None if warm is None else 1,
+            progress=this.part(0.0, 1.0 - PROGRESS_CHECK, "" if rnd == 0 else f"round {rnd + 1}: "),
+        )
         for st in opt.starts:
             if rnd:
                 st.start = f"round {rnd + 1}: {st.start}"
@@ -152,6 +196,7 @@ def design_for_goal(
             )
         if aim is None:
             break
+        this(f"checking round {rnd + 1}: design Monte Carlo of {reach.DESIGN_SAMPLES} robots", 1.0 - PROGRESS_CHECK)
         pert = reach.perturbations(opt.design, cal, model, reach.DESIGN_SAMPLES, reach.DESIGN_SEED)
         if goal.kind == "scene":
             p = float(reach.scene_reached(opt.design, goal.scene, goal.robot, pert, cal, model).mean())
@@ -168,7 +213,9 @@ def design_for_goal(
         warm = opt.design
     assert opt is not None and ev is not None
     design = opt.design
-    prob = reach.reach_probability(design, goal, cal, model, samples=verify_samples)
+    prob = reach.reach_probability(
+        design, goal, cal, model, samples=verify_samples, progress=stages.part(PROGRESS_ROUNDS, 1.0)
+    )
     return {
         "design": design,
         "optimum": opt,
@@ -197,4 +244,14 @@ def scene_goal(
     return Goal("scene", 0.0, 1.0, ambient_temperature, scene=scene, robot=k, scene_path=str(path))
 
 
-__all__ = ["DEFAULT_CONFIDENCE", "MAX_ROUNDS", "check_confidence", "design_for_goal", "scene_goal"]
+__all__ = [
+    "DEFAULT_CONFIDENCE",
+    "MAX_ROUNDS",
+    "PROGRESS_CHECK",
+    "PROGRESS_FIRST_ROUND",
+    "PROGRESS_REQUIREMENT",
+    "PROGRESS_ROUNDS",
+    "check_confidence",
+    "design_for_goal",
+    "scene_goal",
+]

@@ -41,6 +41,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ppsa_designer.errors import InfeasibleError, InputError
+from ppsa_designer.io.progress import ProgressHook, Stages
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import FIELDS, Design, load_design, paper_design
 from ppsa_designer.types import BoolArray, FloatArray
@@ -197,6 +198,10 @@ BINDING_MARGIN = 0.01
 #: builder's resolution (0.1 mm, 1 Pa, 0.01 mL) does not take it under (rounding moves the success
 #: radius by well under 1 mm).
 GOAL_SLACK = 0.002
+#: Share of an optimiser run's progress the starts take, the rest the whole-number neighbours
+#: (CHOICE: a neighbour is re-optimised only when promising, for at most INTEGER_ITER = 4 iterations
+#: against a start's MAX_ITER = 10, and in the designs for the paper's lamp none was).
+PROGRESS_STARTS = 0.9
 
 
 @dataclass(frozen=True)
@@ -719,11 +724,14 @@ def _local(
     objective: Callable[[Evaluation], float],
     exact: Callable[[Design], float] | None,
     max_iter: int | None = None,
+    stages: Stages | None = None,
 ) -> tuple[Evaluation, int]:
     """One local search: trust-region SQP (module docstring). Each iteration linearises every
     constraint margin (and the objective, unless ``exact`` gives it in closed form) by forward
     differences and solves the local problem with SLSQP inside the trust region; the step is kept
-    when the true model agrees (less violation, or as little and a lower objective)."""
+    when the true model agrees (less violation, or as little and a lower objective).
+
+    ``stages``: told at each iteration (the fraction: iterations begun of the most allowed)."""
 
     k = len(u0)
     u = np.clip(np.asarray(u0, float), 0.0, 1.0)
@@ -734,6 +742,8 @@ def _local(
     it = 0
     iters = MAX_ITER if max_iter is None else max_iter
     while it < iters:
+        if stages:
+            stages(f"step {it + 1} of at most {iters}", it / iters)
         it += 1
         f0 = objective(e)
         g0 = np.array([c.margin for c in e.constraints])
@@ -874,8 +884,12 @@ def optimise(
     starts: int | None = None,
     integer_rounds: int = 3,
     max_iter: int | None = None,
+    progress: ProgressHook | None = None,
 ) -> Optimum:
-    """Minimise the objective over the problem's feasible set (module docstring)."""
+    """Minimise the objective over the problem's feasible set (module docstring).
+
+    ``progress``: a hook (io/progress.py) told at each start and each of its iterations, the
+    starts sharing :data:`PROGRESS_STARTS` of the run equally, then the whole-number neighbours."""
     from scipy.stats import qmc
 
     prob = ev.problem
@@ -900,8 +914,14 @@ def optimise(
         points += [(f"sobol {i + 1}", sob[i]) for i in range(n_starts - 1)]
     results: list[StartResult] = []
     best: Evaluation | None = None
-    for label, u0 in points:
-        e, nit = _local(ev, u0, ints0, obj, exact, max_iter=max_iter)
+    stages = Stages.of(progress)
+    for i, (label, u0) in enumerate(points):
+        part = stages.part(
+            PROGRESS_STARTS * i / len(points),
+            PROGRESS_STARTS * (i + 1) / len(points),
+            f"optimising: start {i + 1} of {len(points)} ({label}), ",
+        )
+        e, nit = _local(ev, u0, ints0, obj, exact, max_iter=max_iter, stages=part)
         results.append(StartResult(label, obj(e) if e.ok else math.nan, _feasible(e), _worst(e), nit, e.design))
         if _better(e, best, obj):
             best = e
@@ -910,6 +930,7 @@ def optimise(
     # continuous values it already has a lower objective or less violation; repeat while one wins
     free_ints = [n for n in INTEGERS if n in prob.bounds]
     tried = {tuple(ints0.values())}
+    neighbours = 0
     for _ in range(integer_rounds if free_ints else 0):
         cur = ev.ints_of(best.design)
         u_best = ev.to_unit(best.design)
@@ -930,7 +951,15 @@ def optimise(
                 )
                 if not promising:
                     continue
-                e, nit = _local(ev, u_best, cand, obj, exact, max_iter=INTEGER_ITER)
+                # the neighbours' count is not known ahead: each takes half of what is left of their share
+                neighbours += 1
+                share = 1.0 - PROGRESS_STARTS
+                part = stages.part(
+                    PROGRESS_STARTS + share * (1 - 0.5 ** (neighbours - 1)),
+                    PROGRESS_STARTS + share * (1 - 0.5**neighbours),
+                    f"optimising: whole-number neighbour {n} = {cand[n]}, ",
+                )
+                e, nit = _local(ev, u_best, cand, obj, exact, max_iter=INTEGER_ITER, stages=part)
                 results.append(
                     StartResult(
                         f"{n} = {cand[n]}", obj(e) if e.ok else math.nan, _feasible(e), _worst(e), nit, e.design
@@ -951,6 +980,7 @@ def optimise(
         if _feasible(rounded) or not _feasible(best):
             final = rounded
             break
+    stages("optimising: rounded to the builder's resolution", 1.0)
     return Optimum(final, results, ev.evaluations, objective_name or prob.objective)
 
 
@@ -1036,6 +1066,7 @@ __all__ = [
     "OBJECTIVES",
     "OBJECTIVE_HELP",
     "Optimum",
+    "PROGRESS_STARTS",
     "Problem",
     "StartResult",
     "TRUST_RADIUS",

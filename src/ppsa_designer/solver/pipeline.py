@@ -12,6 +12,7 @@ import numpy as np
 
 from ppsa_designer.constants import ZERO_CELSIUS
 from ppsa_designer.errors import InfeasibleError, InputError
+from ppsa_designer.io.progress import ProgressHook, Stages
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import Design
 from ppsa_designer.solver import constraints as K
@@ -23,6 +24,16 @@ if TYPE_CHECKING:
     from ppsa_designer.model.scene import Scene
 
 _WHAT = {"success_radius": ("success radius", "m"), "curvature": ("saturation curvature", "1/m")}
+
+#: Expected seconds of each part of :func:`run_design`, which share its progress in proportion
+#: (measured on the 2-core benchmark machine: designs for the paper's lamp took 8 to 19 s, the build
+#: folder 0.9 to 1.4 s; the tolerance Monte Carlo 0.9 s for 2000 samples, README 56 s for 200000).
+PROGRESS_DESIGN_S = 12.0
+PROGRESS_FOLDER_S = 1.2
+PROGRESS_MC_S_PER_SAMPLE = 3e-4
+#: Share of :func:`design_and_verify` the design search takes; the forward checks take the rest
+#: (0.03 s of 8 s and more in the same runs).
+PROGRESS_SEARCH = 0.99
 
 
 def _hint(bad: K.Constraint, growth_speed: float) -> str:
@@ -73,19 +84,32 @@ def design_and_verify(
     model: str = "physics",
     growth_speed: float | None = None,
     confidence: float | None = DEFAULT_CONFIDENCE,
+    *,
+    progress: ProgressHook | None = None,
 ) -> dict[str, Any]:
     """Optimise a design for the target at the reach probability ``confidence`` (designer.py),
     verify it with the forward simulator and a fresh Monte Carlo, report every constraint margin.
 
     Returns ``feasible`` False with ``message``, ``binding`` and ``limit`` when the target is out of
-    reach (the true limit over the feasible set)."""
+    reach (the true limit over the feasible set). ``progress``: a hook (io/progress.py) told at
+    each stage of the search and the verification, ending at 1.0."""
     from ppsa_designer.model.section import MODELS
 
     if model not in MODELS:  # before the search, which would read a refusal as "out of reach"
         raise InputError("model", model, "must be one of " + ", ".join(MODELS))
+    stages = Stages.of(progress)
     try:
-        out = design_for_goal(target, config, calibration, model, confidence=confidence, growth_speed=growth_speed)
+        out = design_for_goal(
+            target,
+            config,
+            calibration,
+            model,
+            confidence=confidence,
+            growth_speed=growth_speed,
+            progress=stages.part(0.0, PROGRESS_SEARCH),
+        )
     except InfeasibleError as exc:
+        stages("out of reach: " + exc.constraint if exc.constraint else "out of reach", 1.0)
         return {
             "feasible": False,
             "message": str(exc),
@@ -97,6 +121,7 @@ def design_and_verify(
     if design != config.base:
         design = design.with_changes(name=design_name(target))
     opt = out["optimum"]
+    stages("verifying: the forward model and every constraint", PROGRESS_SEARCH)
     verified = verified_performance(design, target, calibration, model)
     if target.kind == "scene":
         from ppsa_designer.solver.optimise import scene_flux_margin
@@ -146,6 +171,7 @@ def design_and_verify(
             f"{'maximum' if bad.bound == 'upper' else 'minimum'} of {bad.limit:.4g} {bad.unit} "
             f"({bad.source}){_hint(bad, K.DEFAULT_GROWTH_SPEED if growth_speed is None else growth_speed)}"
         )
+    stages("verified" if bad is None else f"verified: fails {bad.name}", 1.0)
     return result
 
 
@@ -229,9 +255,18 @@ def check_design(
 
 
 def build_design_folder(
-    folder: Path, result: dict[str, Any], calibration: Calibration, model: str, fab_opts: dict[str, Any]
+    folder: Path,
+    result: dict[str, Any],
+    calibration: Calibration,
+    model: str,
+    fab_opts: dict[str, Any],
+    *,
+    progress: ProgressHook | None = None,
 ) -> list[str]:
-    """Write design.json, verification.json, trajectory.png, the fabrication files and manifest.json."""
+    """Write design.json, verification.json, trajectory.png, the fabrication files and manifest.json.
+
+    ``progress``: a hook (io/progress.py) told as each file (or group of files) is started, ending at
+    1.0 when manifest.json is written."""
     from ppsa_designer import plots
     from ppsa_designer.fab.writer import write_fabrication
     from ppsa_designer.io.jsonfmt import dumps
@@ -239,10 +274,14 @@ def build_design_folder(
     from ppsa_designer.sim import predict
 
     design: Design = result["_design"]
+    # shares: the figure took 0.6 s of the folder's 1.2 s, the fabrication files 0.6 s (fab/writer.py)
+    stages = Stages.of(progress).part(0.0, 1.0, "writing the build folder: ")
+    stages("design.json, verification.json", 0.0)
     (folder / "design.json").write_text(design.to_json(), encoding="utf-8")
     public = {k: v for k, v in result.items() if not k.startswith("_")}
     (folder / "verification.json").write_text(dumps(public), encoding="utf-8")
     radius = result["verified"]["success_radius_m"]
+    stages("trajectory.png", 0.01)
     goal = result.get("_goal")
     if goal is not None and goal.kind == "scene":
         from dataclasses import replace
@@ -292,8 +331,10 @@ def build_design_folder(
             "quality_check_distance_m": predict.quality_check_distance(design, calibration, model),
         }
     )
-    files = write_fabrication(design, folder, pose=pose, performance=perf, **fab_opts)
+    files = write_fabrication(design, folder, pose=pose, performance=perf, progress=stages.part(0.5, 0.99), **fab_opts)
+    stages("manifest.json", 0.99)
     (folder / "manifest.json").write_text(dumps(manifest(folder)), encoding="utf-8")
+    stages(f"{len(files) + 4} files", 1.0)
     return sorted(["design.json", "verification.json", "trajectory.png", "manifest.json", *files])
 
 
@@ -310,14 +351,27 @@ def run_design(
     fab_opts: dict[str, Any],
     tolerance_samples: int | None = None,
     inputs: tuple[object, ...] = (),
+    progress: ProgressHook | None = None,
 ) -> dict[str, Any]:
     """The ``design`` command's chain: design and verify, refuse (InfeasibleError, exit 3) with the
-    true limit, optionally the tolerance Monte Carlo, then the build folder (written whole or not at all)."""
+    true limit, optionally the tolerance Monte Carlo, then the build folder (written whole or not at all).
+
+    ``progress``: a hook (io/progress.py) ``hook(stage, fraction)`` told at every stage (optimiser
+    starts and iterations, the Monte Carlos, each file of the build folder); the fractions rise to
+    1.0 once the folder is in place. It never changes a result; if it raises, the exception
+    propagates and no folder is left (the folder is staged, io/outdir.py)."""
     from ppsa_designer.io.outdir import OutputFolder
 
     # the output folder is checked before the (long) search; a default name is claimed at the end
     staged = OutputFolder(out, force=force, default=f"design-{design_name(target)}", inputs=inputs)
-    result = design_and_verify(target, config, calibration, model, growth_speed, confidence)
+    # each part's share of the progress in proportion to its expected time (PROGRESS_DESIGN_S ...)
+    mc_s = 0.0 if tolerance_samples is None else PROGRESS_MC_S_PER_SAMPLE * tolerance_samples
+    total = PROGRESS_DESIGN_S + mc_s + PROGRESS_FOLDER_S
+    at_mc, at_folder = PROGRESS_DESIGN_S / total, (PROGRESS_DESIGN_S + mc_s) / total
+    stages = Stages.of(progress)
+    result = design_and_verify(
+        target, config, calibration, model, growth_speed, confidence, progress=stages.part(0.0, at_mc)
+    )
     if not result["feasible"]:
         raise InfeasibleError(result["message"], constraint=result.get("binding"), nearest=result.get("limit"))
     if tolerance_samples is not None:
@@ -331,14 +385,21 @@ def run_design(
             model,
             samples=tolerance_samples,
             offset_m=offset,
+            progress=stages.part(at_mc, at_folder),
         )
     with staged as tmp:
-        files = build_design_folder(tmp, result, calibration, model, fab_opts)
+        # (up to 0.999: 1.0 is for the folder in place, after the rename)
+        files = build_design_folder(tmp, result, calibration, model, fab_opts, progress=stages.part(at_folder, 0.999))
     result["outputs"] = {"folder": str(staged.path), "files": files}
+    stages(f"done: {len(files)} files in {staged.path.name if staged.path else 'the build folder'}", 1.0)
     return result
 
 
 __all__ = [
+    "PROGRESS_DESIGN_S",
+    "PROGRESS_FOLDER_S",
+    "PROGRESS_MC_S_PER_SAMPLE",
+    "PROGRESS_SEARCH",
     "build_design_folder",
     "check_design",
     "design_and_verify",

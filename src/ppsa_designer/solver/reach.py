@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ppsa_designer.io.progress import ProgressHook, Stages
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import Design
 from ppsa_designer.types import ArrayLike
@@ -153,12 +154,17 @@ def reach_probability(
     *,
     samples: int = VERIFY_SAMPLES,
     seed: int = VERIFY_SEED,
+    progress: ProgressHook | None = None,
 ) -> dict[str, Any]:
     """The probability that a robot built to ``design`` meets ``goal`` (module docstring):
     ``{"estimate", "ci_low", "ci_high", "samples"}`` plus ``seed`` and what was tested.
 
     ``goal`` is a solver goal (optimise.Goal): a success radius (hit test from that offset), a
-    saturation curvature, or a scene robot."""
+    saturation curvature, or a scene robot. ``progress``: a hook (io/progress.py) told as the
+    samples are drawn, as they grow, and at the end."""
+    stages = Stages.of(progress)
+    what_mc = f"verifying: Monte Carlo of {samples} robots"
+    stages(f"{what_mc} (drawing their tolerances)", 0.0)
     cal = calibration or IDENTITY
     d = (
         design
@@ -166,6 +172,9 @@ def reach_probability(
         else design.with_changes(ambient_temperature_k=goal.ambient_temperature)
     )
     pert = perturbations(d, cal, model, samples, seed)
+    # (halfway: drawing the samples tabulates the section model of 20 perturbed designs, 0.12 s of
+    # 0.19 s in a nominal design for 0.67 m; growing them took the rest)
+    stages(f"{what_mc} (growing them)", 0.5)
     if goal.kind == "success_radius":
         hits = hit_test_reached(d, goal.value, pert, cal, model, goal.lamp_scale)
         what = f"hit test from {goal.value:g} m"
@@ -179,6 +188,7 @@ def reach_probability(
         what = f"scene robot {goal.robot} reaches the scene's target"
     out = _summary(np.asarray(hits, bool))
     out.update({"seed": seed, "tested": what, "tolerances_1sigma": {**_tolerances(), "model_flux_rel": MODEL_FLUX_REL}})
+    stages(f"{what_mc}: {out['estimate']:.1%} reach", 1.0)
     return out
 
 

@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ppsa_designer.io.progress import ProgressHook, Stages
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import Design
 
@@ -123,12 +124,16 @@ def robustness(
     *,
     samples: int = DEFAULT_SAMPLES,
     offset_m: float | None = None,
-    progress: bool | None = None,
+    progress: bool | ProgressHook | None = None,
 ) -> dict[str, Any]:
     """Probability of reaching the target under :data:`TOLERANCES` (module docstring).
 
     ``target`` is a solve.Target (its lamp scale applies; for a curvature target the design's
     success radius is the design offset) or None; ``offset_m`` overrides the design offset [m].
+
+    ``progress``: None shows a progress bar on a terminal (stderr) for runs of at least
+    :data:`PROGRESS_MIN_SIMS` simulations, True or False always or never; a hook (io/progress.py)
+    is told as each of its offsets is grown instead (the caller shows progress its own way; no bar).
     """
     from ppsa_designer.errors import InputError
     from ppsa_designer.io import limits
@@ -146,6 +151,12 @@ def robustness(
             samples,
             f"must be a whole number from {limits.MIN_SAMPLES} to {limits.MAX_SAMPLES} ({limits.cite('MAX_SAMPLES')})",
         )
+    # a hook (a Stages without one counts as none, so the bar's default holds)
+    hook = Stages.of(progress) if callable(progress) else None
+    if hook is not None and not hook:
+        hook = None
+    if hook is not None:
+        hook(f"tolerance Monte Carlo of {samples} robots: drawing their tolerances", 0.0)
     cal = calibration or IDENTITY
     lamp_scale = getattr(target, "lamp_scale", 1.0) if target is not None else 1.0
     if offset_m is None:
@@ -160,17 +171,28 @@ def robustness(
     sm = predict.section_model(design, cal, model)
     kw = {k: pert[k] for k in ("flux_gain", "flux_offset", "bend_gain")}
 
-    show = progress if progress is not None else (sys.stderr.isatty() and samples * 12 >= PROGRESS_MIN_SIMS)
+    steps = len(OFFSET_FRACTIONS) + 8
+    if hook is not None:
+        show = False
+    elif isinstance(progress, bool):
+        show = progress
+    else:
+        show = sys.stderr.isatty() and samples * 12 >= PROGRESS_MIN_SIMS
     bar = None
     if show:
         from rich.progress import Progress
 
         bar = Progress(transient=True, console=None)
         bar.start()
-        task = bar.add_task("Monte Carlo", total=len(OFFSET_FRACTIONS) + 8)
+        task = bar.add_task("Monte Carlo", total=steps)
+    done = 0
 
     def prob(off: float) -> float:
+        nonlocal done
+        if hook is not None:
+            hook(f"tolerance Monte Carlo of {samples} robots: offset {done + 1} of {steps}", done / steps)
         r = hit_test(sm, np.full(samples, off), lamp_scale=lamp_scale, calibration=cal, **kw).reached
+        done += 1
         if bar is not None:
             bar.advance(task)
         return float(r.mean())
@@ -189,6 +211,8 @@ def robustness(
         if bar is not None:
             bar.stop()
     at_design = next(c["probability"] for c in curve if c["offset_m"] == offset_m)
+    if hook is not None:
+        hook(f"tolerance Monte Carlo of {samples} robots: {at_design:.1%} reach from {offset_m:.3f} m", 1.0)
     s = pert["samples"]
     return {
         "samples": samples,
