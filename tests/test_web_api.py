@@ -389,6 +389,70 @@ def test_design_job_zip_is_the_cli_build_folder(
     assert not [n for n in leftover_folders() if n.startswith((f"ppsa-web-job-{job}-", f"ppsa-web-job-{again}-"))]
 
 
+def watch(client: TestClient, job_id: str, timeout: float = 240.0) -> list[tuple[str, str, float]]:
+    """Every (state, stage, progress) the job shows while it runs, polled every 20 ms, and its last."""
+    seen: list[tuple[str, str, float]] = []
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        s = client.get(f"/api/jobs/{job_id}").json()
+        if not seen or seen[-1] != (s["state"], s["stage"], s["progress"]):
+            seen.append((s["state"], s["stage"], s["progress"]))
+        if s["state"] not in ("queued", "running"):
+            return seen
+        time.sleep(0.02)
+    raise AssertionError(f"job {job_id} still running after {timeout} s")
+
+
+def test_design_job_reports_its_stages_with_rising_progress(client: TestClient) -> None:
+    # the fastest design job the tests run: a nominal target (no reach-probability rounds)
+    job = client.post("/api/jobs/design", json={"target": {"success_radius_m": 0.67}, "nominal": True}).json()["id"]
+    seen = watch(client, job)
+    assert seen[-1] == ("done", "done", 1.0)
+    running = [(stage, p) for state, stage, p in seen if state == "running"]
+    stages = [stage for stage, _ in running]
+    progress = [p for _, p in running]
+    assert progress == sorted(progress) and progress[-1] < 1.0
+    # the library's stages as they come: the optimiser's starts, the fresh Monte Carlo, the folder, the zip
+    assert len(set(stages)) >= 3, stages
+    assert any(s.startswith("optimising: start 1 of 2") for s in stages), stages
+    assert any(s.startswith("optimising: start 2 of 2") for s in stages), stages
+    assert any(s.startswith("writing the build folder") for s in stages), stages
+    assert len({round(p, 3) for p in progress}) >= 3, progress
+
+
+def test_stage_messages_are_at_most_ten_a_second_and_the_latest_is_sent() -> None:
+    from ppsa_designer.web.worker import STAGE_INTERVAL_S, StageSender
+
+    class Pipe:
+        def __init__(self) -> None:
+            self.got: list[tuple[float, str, float]] = []
+
+        def send(self, msg: tuple[str, str, float]) -> None:
+            assert msg[0] == "stage"
+            self.got.append((time.monotonic(), msg[1], msg[2]))
+
+    pipe = Pipe()
+    send = StageSender(pipe)
+    t0 = time.monotonic()
+    i = 0
+    while time.monotonic() - t0 < 0.5:  # a hook called far more often than ten times a second
+        send(f"step {i}", i / 1e6)
+        i += 1
+    last = f"step {i - 1}"
+    time.sleep(2 * STAGE_INTERVAL_S)  # the call held back is sent once the interval is over
+    assert i > 1000 and 2 <= len(pipe.got) <= 7, len(pipe.got)
+    gaps = [b[0] - a[0] for a, b in zip(pipe.got, pipe.got[1:])]
+    assert min(gaps) >= STAGE_INTERVAL_S * 0.95, gaps
+    assert pipe.got[0][1] == "step 0" and pipe.got[-1][1] == last
+    # after close nothing more is sent (the job's last message is its result)
+    send("late", 1.0)
+    time.sleep(0.01)
+    send("later", 1.0)
+    send.close()
+    time.sleep(2 * STAGE_INTERVAL_S)
+    assert pipe.got[-1][1] != "later"
+
+
 def test_design_job_with_fixed_variables_and_bounds_uses_the_cli_config(
     client: TestClient, capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
@@ -529,11 +593,13 @@ def test_robustness_bad_samples_fails_the_job_with_422(client: TestClient) -> No
 
 def test_cancel_stops_the_job_and_removes_its_folder(client: TestClient) -> None:
     job = client.post("/api/jobs/robustness", json={"samples": 200_000}).json()["id"]
-    for _ in range(100):
-        if client.get(f"/api/jobs/{job}").json()["state"] == "running":
+    # cancelled while it reports its progress through the Monte Carlo's offsets
+    for _ in range(400):
+        s = client.get(f"/api/jobs/{job}").json()
+        if s["stage"].startswith("tolerance Monte Carlo of 200000 robots: offset"):
             break
         time.sleep(0.05)
-    time.sleep(0.5)
+    assert s["state"] == "running" and s["stage"].startswith("tolerance Monte Carlo of 200000 robots: offset"), s
     r = client.delete(f"/api/jobs/{job}")
     assert r.status_code == 200
     s = wait(client, job, timeout=20)

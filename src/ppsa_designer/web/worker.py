@@ -5,12 +5,17 @@ when the process ends, cancelled or not) and the validated request. It sends ``(
 fraction)`` messages as it goes and ends with one ``("done", payload)``, ``("infeasible", info)`` or
 ``("error", info)``. The library does the work; this module only sequences the calls the
 ``design`` and ``robustness`` commands make, in the same order, so the build folder is the CLI's.
+
+The stages come from the library's progress hook (``progress=``, io/progress.py): each call becomes
+a ``("stage", name, fraction)`` message, at most one per :data:`STAGE_INTERVAL_S`.
 """
 
 from __future__ import annotations
 
 import io
 import json
+import threading
+import time
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -21,6 +26,74 @@ from ppsa_designer.web import lib as L
 SHOWN_FILES = ("pattern.svg", "weld.svg", "preview.glb", "trajectory.png", "checklist.html")
 #: Fixed timestamp of every zip entry (the zip format's earliest), so the same request gives the same zip bytes.
 ZIP_DATE = (1980, 1, 1, 0, 0, 0)
+#: Least time between two stage messages [s] (CHOICE: ten a second; the page polls every 0.3 s).
+STAGE_INTERVAL_S = 0.1
+#: Share of a design job's progress the library's work takes; zipping the build folder the rest
+#: (CHOICE: the zip took 0.06 s of a 21 s design job with its tolerance Monte Carlo).
+DESIGN_SHARE = 0.99
+
+
+class StageSender:
+    """A progress hook (io/progress.py) that sends ``("stage", name, fraction)`` on ``conn``, at most
+    one message per ``interval`` seconds.
+
+    A call that comes sooner is held and sent when the interval is over (by a timer thread), unless
+    a newer call replaces it first; so the page sees the stage the job is in, not one it has left.
+    :meth:`close` drops what is held and stops the timer, before the job's last message."""
+
+    def __init__(self, conn: Any, interval: float = STAGE_INTERVAL_S):
+        self.conn = conn
+        self.interval = interval
+        self.last: float | None = None
+        self.held: tuple[str, float] | None = None
+        self.timer: threading.Timer | None = None
+        self.closed = False
+        self.sent = 0
+        self.lock = threading.Lock()
+
+    def __call__(self, stage: str, fraction: float) -> None:
+        with self.lock:
+            if self.closed:
+                return
+            now = time.monotonic()
+            wait = 0.0 if self.last is None else self.last + self.interval - now
+            if wait <= 0:
+                self._send(stage, fraction, now)
+                return
+            self.held = (stage, float(fraction))
+            if self.timer is None:
+                self._start_timer(wait)
+
+    def _start_timer(self, wait: float) -> None:
+        self.timer = threading.Timer(wait, self._release)
+        self.timer.daemon = True
+        self.timer.start()
+
+    def _release(self) -> None:
+        with self.lock:
+            self.timer = None
+            if self.held is None or self.closed:
+                return
+            # a call may have sent meanwhile (and held a newer one): wait out its interval too
+            now = time.monotonic()
+            wait = 0.0 if self.last is None else self.last + self.interval - now
+            if wait > 0:
+                self._start_timer(wait)
+            else:
+                self._send(*self.held, now)
+
+    def _send(self, stage: str, fraction: float, now: float) -> None:
+        self.conn.send(("stage", stage, float(fraction)))
+        self.last, self.held = now, None
+        self.sent += 1
+
+    def close(self) -> None:
+        with self.lock:
+            self.closed = True
+            self.held = None
+            if self.timer is not None:
+                self.timer.cancel()
+                self.timer = None
 
 
 def zip_folder(folder: Path, prefix: str) -> bytes:
@@ -59,21 +132,25 @@ def _error(exc: BaseException) -> dict[str, Any]:
 
 def run(kind: str, conn: Any, folder: str, request: dict[str, Any]) -> None:
     """Entry point of a job process: run ``kind`` and report on ``conn``; never raises."""
+    send = StageSender(conn)
     try:
         if kind == "design":
-            _design(conn, Path(folder), **request)
+            final: tuple[str, Any] = ("done", _design(send, Path(folder), **request))
         elif kind == "robustness":
-            _robustness(conn, **request)
+            final = ("done", _robustness(send, **request))
         else:  # pragma: no cover - the manager only starts known kinds
             raise ValueError(f"unknown job kind {kind!r}")
     except BaseException as exc:  # noqa: BLE001 - reported to the parent, never a traceback on the page
-        conn.send(("error", _error(exc)))
+        final = ("error", _error(exc))
+    try:
+        send.close()  # no stage after the last message
+        conn.send(final)
     finally:
         conn.close()
 
 
 def _design(
-    conn: Any,
+    send: StageSender,
     folder: Path,
     *,
     target: Any,
@@ -86,10 +163,10 @@ def _design(
     samples: int,
     fab_opts: dict[str, Any],
     tag: str,
-) -> None:
+) -> dict[str, Any]:
     """The ``design`` command's one call (pipeline.run_design: design for the reach probability,
     verify, refuse with the true limit, optional Monte Carlo, build folder), then the zip."""
-    conn.send(("stage", "design, verify" + (", Monte Carlo" if tolerance else "") + ", build folder", 0.0))
+    send("starting the design", 0.0)
     out = folder / tag
     result = L.run_design(
         target,
@@ -102,24 +179,33 @@ def _design(
         force=False,
         fab_opts=fab_opts,
         tolerance_samples=samples if tolerance else None,
+        progress=lambda stage, f: send(stage, DESIGN_SHARE * f),
     )
+    send("packing the build folder as a zip", DESIGN_SHARE)
     result["outputs"]["folder"] = tag
     public = {k: v for k, v in result.items() if not k.startswith("_")}
     shown = {name: (out / name).read_bytes() for name in SHOWN_FILES if (out / name).is_file()}
-    conn.send(("done", {"result": json.loads(L.dumps(public)), "zip": zip_folder(out, tag), "files": shown}))
+    return {"result": json.loads(L.dumps(public)), "zip": zip_folder(out, tag), "files": shown}
 
 
 def _robustness(
-    conn: Any, *, design: Any, offset_m: float | None, samples: int, lamp_scale: float, calibration: Any, model: str
-) -> None:
+    send: StageSender,
+    *,
+    design: Any,
+    offset_m: float | None,
+    samples: int,
+    lamp_scale: float,
+    calibration: Any,
+    model: str,
+) -> dict[str, Any]:
     """The ``robustness`` command's call: the Monte Carlo over fabrication and set-up tolerances."""
-    conn.send(("stage", "Monte Carlo over tolerances", 0.0))
+    send("starting the Monte Carlo over tolerances", 0.0)
     target = None
     if offset_m is not None or lamp_scale != 1.0:
         off = offset_m if offset_m is not None else L.success_radius(design, calibration, lamp_scale, model)
         target = L.Target("success_radius", off, lamp_scale)
-    result = L.robustness(design, target, calibration, model, samples=samples, progress=False)
-    conn.send(("done", {"result": json.loads(L.dumps(result))}))
+    result = L.robustness(design, target, calibration, model, samples=samples, progress=send)
+    return {"result": json.loads(L.dumps(result))}
 
 
 # ---- the forward model, in the app's pool of forward-model processes ----------------------------
@@ -213,4 +299,15 @@ def warm() -> int:
     return 0
 
 
-__all__ = ["FORWARD", "SHOWN_FILES", "ZIP_DATE", "forward", "run", "warm", "zip_folder"]
+__all__ = [
+    "DESIGN_SHARE",
+    "FORWARD",
+    "SHOWN_FILES",
+    "STAGE_INTERVAL_S",
+    "ZIP_DATE",
+    "StageSender",
+    "forward",
+    "run",
+    "warm",
+    "zip_folder",
+]
