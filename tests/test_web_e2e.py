@@ -147,7 +147,25 @@ def test_page_designs_a_robot_and_hands_over_the_zip(server: str, tmp_path: Path
             page.fill("#lamp_scale", "1")
             page.fill("#target_value", "0.6")  # at the default reach probability of 0.9
             page.click("#design-btn")
+            # while it runs: the optimiser's stage and a bar that has moved
+            page.wait_for_function(
+                "document.querySelector('#job-progress').value > 0 && "
+                "document.querySelector('#job-stage').textContent.includes('optimising: start')",
+                timeout=60_000,
+            )
+            page.locator("#job").screenshot(path=str(shots / "job-running.png"))
+            assert page.inner_text("#job-percent").endswith("%")
             page.wait_for_function("window.__ppsa.view3d", timeout=180_000)
+            # the stages the page showed: several, in order, their progress rising to 100 % when done
+            seen = page.evaluate("window.__ppsa.stages")
+            running = [s for s in seen if s["state"] == "running"]
+            assert len({s["stage"] for s in running}) >= 3, seen
+            fractions = [s["progress"] for s in seen]
+            assert fractions == sorted(fractions) and seen[-1]["state"] == "done", seen
+            assert (
+                page.inner_text("#job-percent") == "100 %"
+                and page.evaluate("document.querySelector('#job-progress').value") == 1
+            )
             page.wait_for_timeout(300)
             plot = page.locator("#plot").screenshot(path=str(shots / "plot.png"))
             view = page.locator("#view3d").screenshot(path=str(shots / "view3d.png"))

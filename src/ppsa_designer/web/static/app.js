@@ -5,7 +5,7 @@ import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 
 const $ = (id) => document.getElementById(id);
 const state = { fields: [], design: null, paper: null, calibration: null, bounds: {}, free: [], job: null,
-                forwardSeq: 0, ready: { forward: 0, view3d: false, plot: false } };
+                forwardSeq: 0, ready: { forward: 0, view3d: false, plot: false, stages: [] } };
 window.__ppsa = state.ready; // for the end-to-end test: what has rendered
 
 // ---------- API ----------
@@ -259,13 +259,17 @@ async function runJob(path, body, onDone) {
   let job;
   try { job = await post(path, body); } catch (e) { showError(e); return; }
   state.job = job.id;
+  state.ready.stages = [];
   $("cancel-btn").disabled = false;
+  showJob(job);
   for (;;) {
     await new Promise((r) => setTimeout(r, 300));
     if (state.job !== job.id) return;
-    const s = await api(`/api/jobs/${job.id}`);
-    $("job-progress").value = s.progress;
-    $("job-stage").textContent = `${s.kind}: ${s.stage}${s.elapsed_s !== null ? ` (${s.elapsed_s.toFixed(1)} s)` : ""}`;
+    let s;
+    try { s = await api(`/api/jobs/${job.id}`); } catch (e) {
+      showError(e); state.job = null; $("cancel-btn").disabled = true; return;
+    }
+    showJob(s);
     if (s.state === "queued" || s.state === "running") continue;
     $("cancel-btn").disabled = true;
     state.job = null;
@@ -273,6 +277,19 @@ async function runJob(path, body, onDone) {
     try { onDone(job.id, await api(`/api/jobs/${job.id}/result`)); } catch (e) { showError(e); }
     return;
   }
+}
+// a job's stage (the library's progress hook, relayed by the server) and its share done
+function showJob(s) {
+  const pct = `${Math.floor(100 * s.progress)} %`;
+  const bar = $("job-progress");
+  bar.value = s.progress;
+  bar.textContent = pct; // shown by browsers without <progress>
+  bar.setAttribute("aria-valuetext", `${pct}: ${s.stage}`);
+  $("job-percent").textContent = s.state === "queued" ? "" : pct;
+  $("job-stage").textContent = `${s.kind}: ${s.stage}${s.elapsed_s !== null ? ` (${s.elapsed_s.toFixed(1)} s)` : ""}`;
+  $("job").className = `job-${s.state}`;
+  const seen = state.ready.stages;
+  if (!seen.length || seen[seen.length - 1].stage !== s.stage) seen.push({ stage: s.stage, progress: s.progress, state: s.state });
 }
 function designDone(id, r) {
   const d = r.design, v = r.verified, p = r.reach_probability;
@@ -352,7 +369,7 @@ async function start() {
     if (!id) return;
     state.job = null;
     await api(`/api/jobs/${id}`, { method: "DELETE" });
-    $("job-stage").textContent = "cancelled"; $("cancel-btn").disabled = true;
+    $("job-stage").textContent = "cancelled"; $("job").className = "job-cancelled"; $("cancel-btn").disabled = true;
   });
   forward();
 }
