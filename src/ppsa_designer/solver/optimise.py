@@ -200,7 +200,7 @@ BINDING_MARGIN = 0.01
 GOAL_SLACK = 0.002
 #: Share of an optimiser run's progress the starts take, the rest the whole-number neighbours
 #: (CHOICE: a neighbour is re-optimised only when promising, for at most INTEGER_ITER = 4 iterations
-#: against a start's MAX_ITER = 10, and in the designs for the paper's lamp none was).
+#: against a start's MAX_ITER = 10, and in the designs timed for designer.py's progress none was).
 PROGRESS_STARTS = 0.9
 
 
@@ -980,7 +980,12 @@ def optimise(
         if _feasible(rounded) or not _feasible(best):
             final = rounded
             break
-    stages("optimising: rounded to the builder's resolution", 1.0)
+    stages(
+        "optimising: rounded to the builder's resolution"
+        if _feasible(final)
+        else "optimising: no design within the bounds meets every constraint",
+        1.0,
+    )
     return Optimum(final, results, ev.evaluations, objective_name or prob.objective)
 
 

@@ -334,7 +334,7 @@ def build_design_folder(
     files = write_fabrication(design, folder, pose=pose, performance=perf, progress=stages.part(0.5, 0.99), **fab_opts)
     stages("manifest.json", 0.99)
     (folder / "manifest.json").write_text(dumps(manifest(folder)), encoding="utf-8")
-    stages(f"{len(files) + 4} files", 1.0)
+    stages(f"{len(files) + 4} files written", 1.0)
     return sorted(["design.json", "verification.json", "trajectory.png", "manifest.json", *files])
 
 
