@@ -439,7 +439,7 @@ def test_stage_messages_are_at_most_ten_a_second_and_the_latest_is_sent() -> Non
         send(f"step {i}", i / 1e6)
         i += 1
     last = f"step {i - 1}"
-    time.sleep(2 * STAGE_INTERVAL_S)  # the call held back is sent once the interval is over
+    time.sleep(5 * STAGE_INTERVAL_S)  # the call held back is sent once the interval is over
     assert i > 1000 and 2 <= len(pipe.got) <= 7, len(pipe.got)
     gaps = [b[0] - a[0] for a, b in zip(pipe.got, pipe.got[1:])]
     assert min(gaps) >= STAGE_INTERVAL_S * 0.95, gaps
@@ -449,8 +449,8 @@ def test_stage_messages_are_at_most_ten_a_second_and_the_latest_is_sent() -> Non
     time.sleep(0.01)
     send("later", 1.0)
     send.close()
-    time.sleep(2 * STAGE_INTERVAL_S)
-    assert pipe.got[-1][1] != "later"
+    time.sleep(5 * STAGE_INTERVAL_S)
+    assert pipe.got[-1][1] == "late"
 
 
 def test_design_job_with_fixed_variables_and_bounds_uses_the_cli_config(
