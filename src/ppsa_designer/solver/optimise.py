@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ppsa_designer.errors import InfeasibleError, InputError
+from ppsa_designer.io.progress import ProgressHook, Stages
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import FIELDS, Design, load_design, paper_design
 from ppsa_designer.types import BoolArray, FloatArray
@@ -199,6 +200,13 @@ BINDING_MARGIN = 0.01
 #: builder's resolution (0.1 mm, 1 Pa, 0.01 mL) does not take it under (rounding moves the success
 #: radius by well under 1 mm).
 GOAL_SLACK = 0.002
+#: Share of an optimiser run's progress the starts take, the rest the whole-number neighbours
+#: (CHOICE: a neighbour is re-optimised only when promising, for at most INTEGER_ITER = 4 iterations
+#: against a start's MAX_ITER = 10, and in the designs timed for designer.py's progress none was).
+PROGRESS_STARTS = 0.9
+#: Share of the limit search's progress the maximising search takes, the rest its restarts and pushes
+#: (timed for a 5 m success radius with the default config: 11.1 s of 14.0 s).
+PROGRESS_LIMIT_SEARCH = 0.8
 
 
 @dataclass(frozen=True)
@@ -704,11 +712,14 @@ def _local(
     objective: Callable[[Evaluation], float],
     exact: Callable[[Design], float] | None,
     max_iter: int | None = None,
+    stages: Stages | None = None,
 ) -> tuple[Evaluation, int]:
     """One local search: trust-region SQP (module docstring). Each iteration linearises every
     constraint margin (and the objective, unless ``exact`` gives it in closed form) by forward
     differences and solves the local problem with SLSQP inside the trust region; the step is kept
-    when the true model agrees (less violation, or as little and a lower objective)."""
+    when the true model agrees (less violation, or as little and a lower objective).
+
+    ``stages``: told at each iteration (the fraction: iterations begun of the most allowed)."""
 
     k = len(u0)
     u = np.clip(np.asarray(u0, float), 0.0, 1.0)
@@ -719,6 +730,8 @@ def _local(
     it = 0
     iters = MAX_ITER if max_iter is None else max_iter
     while it < iters:
+        if stages:
+            stages(f"step {it + 1} of at most {iters}", it / iters)
         it += 1
         f0 = objective(e)
         g0 = np.array([c.margin for c in e.constraints])
@@ -859,8 +872,12 @@ def optimise(
     starts: int | None = None,
     integer_rounds: int = 3,
     max_iter: int | None = None,
+    progress: ProgressHook | None = None,
 ) -> Optimum:
-    """Minimise the objective over the problem's feasible set (module docstring)."""
+    """Minimise the objective over the problem's feasible set (module docstring).
+
+    ``progress``: a hook (io/progress.py) told at each start and each of its iterations, the
+    starts sharing :data:`PROGRESS_STARTS` of the run equally, then the whole-number neighbours."""
     prob = ev.problem
     n_starts = prob.starts if starts is None else starts
     obj = objective if objective is not None else (lambda e: e.objective)
@@ -879,7 +896,9 @@ def optimise(
         start = StartResult(
             "base design (meets the goal: change 0 is the global minimum)", 0.0, True, _worst(base_eval), 0
         )
-        return _rounded_optimum(ev, base_eval, [start], objective_name or prob.objective)
+        stages = Stages.of(progress)
+        stages("optimising: the base design already meets the target and every constraint, no search", 0.0)
+        return _rounded_optimum(ev, base_eval, [start], objective_name or prob.objective, stages)
     from scipy.stats import qmc
 
     origin = warm if warm is not None else ev.base
@@ -892,8 +911,14 @@ def optimise(
         points += [(f"sobol {i + 1}", sob[i]) for i in range(n_starts - 1)]
     results: list[StartResult] = []
     best: Evaluation | None = None
-    for label, u0 in points:
-        e, nit = _local(ev, u0, ints0, obj, exact, max_iter=max_iter)
+    stages = Stages.of(progress)
+    for i, (label, u0) in enumerate(points):
+        part = stages.part(
+            PROGRESS_STARTS * i / len(points),
+            PROGRESS_STARTS * (i + 1) / len(points),
+            f"optimising: start {i + 1} of {len(points)} ({label}), ",
+        )
+        e, nit = _local(ev, u0, ints0, obj, exact, max_iter=max_iter, stages=part)
         results.append(StartResult(label, obj(e) if e.ok else math.nan, _feasible(e), _worst(e), nit, e.design))
         if _better(e, best, obj):
             best = e
@@ -902,6 +927,7 @@ def optimise(
     # continuous values it already has a lower objective or less violation; repeat while one wins
     free_ints = [n for n in INTEGERS if n in prob.bounds]
     tried = {tuple(ints0.values())}
+    neighbours = 0
     for _ in range(integer_rounds if free_ints else 0):
         cur = ev.ints_of(best.design)
         u_best = ev.to_unit(best.design)
@@ -922,7 +948,15 @@ def optimise(
                 )
                 if not promising:
                     continue
-                e, nit = _local(ev, u_best, cand, obj, exact, max_iter=INTEGER_ITER)
+                # the neighbours' count is not known ahead: each takes half of what is left of their share
+                neighbours += 1
+                share = 1.0 - PROGRESS_STARTS
+                part = stages.part(
+                    PROGRESS_STARTS + share * (1 - 0.5 ** (neighbours - 1)),
+                    PROGRESS_STARTS + share * (1 - 0.5**neighbours),
+                    f"optimising: whole-number neighbour {n} = {cand[n]}, ",
+                )
+                e, nit = _local(ev, u_best, cand, obj, exact, max_iter=INTEGER_ITER, stages=part)
                 results.append(
                     StartResult(
                         f"{n} = {cand[n]}", obj(e) if e.ok else math.nan, _feasible(e), _worst(e), nit, e.design
@@ -932,10 +966,10 @@ def optimise(
                     best, improved = e, True
         if not improved:
             break
-    return _rounded_optimum(ev, best, results, objective_name or prob.objective)
+    return _rounded_optimum(ev, best, results, objective_name or prob.objective, stages)
 
 
-def _rounded_optimum(ev: Evaluator, best: Evaluation, results: list[StartResult], name: str) -> Optimum:
+def _rounded_optimum(ev: Evaluator, best: Evaluation, results: list[StartResult], name: str, stages: Stages) -> Optimum:
     """The optimum at the builder's resolution; if rounding lost feasibility keep the best feasible
     evaluated design (finer if the builder's steps cross a constraint the optimum touches)."""
     final = best
@@ -947,6 +981,12 @@ def _rounded_optimum(ev: Evaluator, best: Evaluation, results: list[StartResult]
         if _feasible(rounded) or not _feasible(best):
             final = rounded
             break
+    stages(
+        "optimising: rounded to the builder's resolution"
+        if _feasible(final)
+        else "optimising: no design within the bounds meets every constraint",
+        1.0,
+    )
     return Optimum(final, results, ev.evaluations, name)
 
 
@@ -957,10 +997,13 @@ def performance_limit(
     model: str = "physics",
     growth_speed: float | None = None,
     evaluator: Evaluator | None = None,
+    progress: ProgressHook | Stages | None = None,
 ) -> dict[str, Any]:
     """The largest value of the goal's quantity over the feasible set (the goal's own constraint
     dropped): ``{"limit", "binding", "design", "evaluations"}``. Never below the best feasible
-    design any evaluation of ``evaluator`` (if given) has met."""
+    design any evaluation of ``evaluator`` (if given) has met. ``progress``: a hook (io/progress.py)
+    told at each start and step of the maximising search, then at each restart and push."""
+    stages = Stages.of(progress)
     ev = Evaluator(problem, goal, calibration, model, growth_speed, with_goal=False)
     opt = optimise(
         ev,
@@ -968,8 +1011,10 @@ def performance_limit(
         objective_name="largest " + goal.kind,
         starts=max(problem.starts, LIMIT_STARTS),
         max_iter=LIMIT_ITER,
+        progress=stages.part(0.0, PROGRESS_LIMIT_SEARCH, "the largest reachable target: "),
     )
     e = opt.evaluation
+    stages("the largest reachable target: restarting from the best design", PROGRESS_LIMIT_SEARCH)
 
     def obj(x: Evaluation) -> float:
         return -x.performance if x.ok else math.inf
@@ -984,7 +1029,11 @@ def performance_limit(
     # push: the least-change search for a target a little beyond the limit found (the search that
     # designs); each success raises the limit to what that design reaches
     if _feasible(e) and goal.kind != "scene":
-        for _ in range(LIMIT_PUSHES):
+        for k in range(LIMIT_PUSHES):
+            stages(
+                f"the largest reachable target: asking for 2 % more ({k + 1} of at most {LIMIT_PUSHES})",
+                PROGRESS_LIMIT_SEARCH + (1.0 - PROGRESS_LIMIT_SEARCH) * k / LIMIT_PUSHES,
+            )
             push = Evaluator(problem, goal, calibration, model, growth_speed, required=e.performance * LIMIT_PUSH)
             p_opt = optimise(push, starts=1, integer_rounds=0)
             if not (p_opt.feasible and p_opt.evaluation.performance > e.performance):
@@ -997,6 +1046,7 @@ def performance_limit(
     if floor > limit:
         limit = floor
     binding = [b for b in binding_names(e, problem.bounds) if not b.startswith("goal_") and b != "scene_flux_margin"]
+    stages("the largest reachable target: found", 1.0)
     return {
         "limit": limit,
         "binding": binding,
@@ -1032,6 +1082,7 @@ __all__ = [
     "OBJECTIVES",
     "OBJECTIVE_HELP",
     "Optimum",
+    "PROGRESS_STARTS",
     "Problem",
     "StartResult",
     "TRUST_RADIUS",
