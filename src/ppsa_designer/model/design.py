@@ -52,7 +52,7 @@ FIELDS: tuple[FieldSpec, ...] = (
         0.005,
         0.5,
         "seal-to-seal pitch of the pouches along the strip",
-        "paper Fig. 2: 4.5 cm",
+        "paper Fig. 2A: W = 4.5 cm, each seal 4.5 cm from the previous one",
     ),
     FieldSpec(
         "pouch_width_m",
@@ -61,7 +61,8 @@ FIELDS: tuple[FieldSpec, ...] = (
         0.005,
         0.3,
         "flat width of the chamber between the fold and the long seal",
-        "paper Fig. 2: W = 4.5 cm",
+        "paper Fig. 2A: a 9 cm strip folded in half is 4.5 cm, less the 3 mm long seal: 4.2 cm "
+        "(the paper's W = 4.5 cm is the chamber's extent along the strip, our pouch_length_m)",
     ),
     FieldSpec(
         "seal_width_m",
