@@ -146,7 +146,8 @@ def response_time(folder: Path, rng) -> None:
     from ppsa_designer.sim import predict
 
     des = paper_design()
-    # 0.30-0.65 m: farther out the loaded pouch no longer contracts in the model (infinite time)
+    # 0.30-0.65 m: farther out the model's loaded pouch barely passes Novec's boiling point (1133 s at
+    # 0.70 m) and from about 0.8 m does not contract at all (infinite time)
     d = np.array([0.30, 0.35, 0.45, 0.55, 0.65])
     t = np.asarray(predict.response_time(des, d), dtype=float)
     t = t * PAPER_FULL_TURN_TIME / float(predict.response_time(des, 0.35))
