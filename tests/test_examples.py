@@ -35,10 +35,13 @@ def test_two_robots_two_lamps(capsys):
 @pytest.mark.parametrize("name,east", [("sun_1000.toml", True), ("sun_1400.toml", False)])
 def test_sun(capsys, name, east):
     # the paper's Fig. 9: east at 10:00, west at 14:00. At 14:00 the sun is high (73 deg) and a side
-    # face gets 358 W/m^2 (scripts/sun_irradiance.py), which heats the pouch like ~140 W/m^2 of the
-    # lamp, below the sigmoid's midpoint: the robot bends west, but only slightly
+    # face gets 358 W/m^2 (scripts/sun_irradiance.py), which heats the pouch like ~145 W/m^2 of the
+    # lamp, below the sigmoid's midpoint: the robot bends west, less than it bent east at 10:00. The
+    # sun heats through the disc alone (the film absorbs under 1 % of sunlight), and near Novec's
+    # boiling point that is sensitive to the disc's share of the face: the tip moves 0.094 m west with
+    # the paper's 42 mm chamber (disc 60 % of the face), 0.019 m with a 45 mm one (56 %)
     (r,) = robots(capsys, name)
-    assert (r["tip_m"][0] > 0.2) if east else (-0.05 < r["tip_m"][0] < -0.01)
+    assert (r["tip_m"][0] > 0.2) if east else (-0.11 < r["tip_m"][0] < -0.08)
 
 
 def test_hot_spot_is_found():

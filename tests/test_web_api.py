@@ -545,7 +545,7 @@ def test_cancel_stops_the_job_and_removes_its_folder(client: TestClient) -> None
 
 
 def test_four_simultaneous_designs_complete_and_the_page_answers(client: TestClient) -> None:
-    # nominal targets beyond the paper robot's 0.662 m, so each design moves and lands on its target
+    # nominal targets beyond the paper robot's 0.660 m, so each design moves and lands on its target
     targets = (0.67, 0.68, 0.69, 0.70)
     jobs = [
         client.post("/api/jobs/design", json={"target": {"success_radius_m": r}, "nominal": True}).json()["id"]

@@ -36,7 +36,7 @@ def test_a_bed_too_shallow_writes_no_weld_files_and_says_why(tmp_path, no_microw
     names = write_fabrication(D, tmp_path, bed_mm=(250.0, 40.0))
     assert not any(n.startswith("weld.") for n in names)
     md = (tmp_path / "checklist.md").read_text()
-    assert "No weld files: the folded strip is 48.0 mm wide" in md
+    assert "No weld files: the folded strip is 45.0 mm wide" in md  # the paper's 9 cm strip folded (Fig. 2A)
     assert "Pouch 1: slip" not in md
 
 

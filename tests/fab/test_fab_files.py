@@ -223,7 +223,7 @@ def test_weld_svg_sequence(out):
 # ---------------------------------------------------------------- checklist
 def test_checklist_quantities(out):
     md = (out / "checklist.md").read_text()
-    assert "12 strips of 300 x 96 mm" in md
+    assert "12 strips of 300 x 90 mm" in md  # paper Fig. 2A: 30 x 9 cm strips
     assert "90.0 mL" in md and "112.5 mL" in md  # 60 pouches x 1.5 mL, + 25 % spare
     assert "60 discs of 38 mm" in md
     assert "72 ties" in md and "10.8 m" in md

@@ -12,7 +12,7 @@ def test_saturation_curvature_within_3_percent_of_the_paper():
     # the paper's predicted saturation curvature, ~5.3 1/m; the issue allows 3 %
     k = predict.saturation_curvature(paper_design())
     assert k == pytest.approx(PAPER_SATURATION_CURVATURE, rel=0.03)
-    assert k == pytest.approx(5.20, abs=0.01)
+    assert k == pytest.approx(5.21, abs=0.01)  # the model at the paper's 42 mm chamber (contraction_max 0.2044)
 
 
 def test_paper_circle_is_the_circle_through_the_lit_chord_midpoints():
@@ -37,7 +37,7 @@ def test_paper_circle_is_the_circle_through_the_lit_chord_midpoints():
     radius = np.sqrt(c + cx**2 + cy**2)
     assert sm.curvature_paper_circle(g1, 0.0) == pytest.approx(1 / radius, rel=1e-9)
     # larger than the centreline's: the lit line is on the inside of the bend
-    assert predict.saturation_curvature_paper_circle(paper_design()) == pytest.approx(5.89, abs=0.01)
+    assert predict.saturation_curvature_paper_circle(paper_design()) == pytest.approx(5.90, abs=0.01)
     assert sm.curvature_paper_circle(g1, 0.0) > sm.curvature(g1, 0.0)
 
 

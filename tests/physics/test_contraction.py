@@ -38,29 +38,31 @@ def test_calibration_consistency_paper_sigmoid():
     # A calibration check (the mechanical constants are fitted to this sigmoid). The issue asks for
     # RMS <= 0.01 over 50-400 W/m^2 at the paper's design, 5 N, 22 C; the energy-conserving optics
     # leave the pouch too cool below ~125 W/m^2 (below Novec's boiling point) and the fit reaches
-    # 0.0122 (tests/test_pouch.py, test_calibration_consistency_sigmoid_rms).
+    # 0.0101 (tests/physics/test_pouch.py, test_calibration_consistency_sigmoid_rms).
     Q = np.arange(50.0, 400.0 + 1.25, 2.5)
     g = contraction.contraction_vs_flux(Q, PAPER)
     rms = float(np.sqrt(np.mean((g - sigmoid(Q)) ** 2)))
-    assert rms <= 0.0125
+    assert rms <= 0.0105
     assert_allclose(rms, pouch.fitted_correction_file()["fit"]["rms"], rtol=1e-3)
     assert_allclose(PAPER.ppsa_load_n, 5.0, rtol=1e-4)  # the paper's P A / 2
-    # pinned: midpoint (paper 0.103 at 161.7 W/m^2), plateau (paper 0.206)
-    assert_allclose(contraction.contraction_vs_flux(161.737, PAPER), 0.0938, atol=2e-4)
-    assert_allclose(contraction.contraction_vs_flux(400.0, PAPER), 0.203969, atol=1e-6)
-    assert_allclose(q_half(PAPER), 163.83, atol=0.05)
+    # pinned from the fit (scripts/fit_pouch_correction.py at the paper's 42 mm chamber): midpoint
+    # (paper 0.103 at 161.7 W/m^2), plateau (paper 0.206; contraction_max 0.204413)
+    assert_allclose(contraction.contraction_vs_flux(161.737, PAPER), 0.0981, atol=2e-4)
+    assert_allclose(contraction.contraction_vs_flux(400.0, PAPER), 0.204413, atol=1e-6)
+    assert_allclose(q_half(PAPER), 163.03, atol=0.05)
     # the fill does not bind at the paper's design: 1.5 mL against ~0.25 g of vapour at the plateau
-    assert contraction.contraction_vs_flux(5000.0, PAPER) == pytest.approx(0.203969)
+    assert contraction.contraction_vs_flux(5000.0, PAPER) == pytest.approx(0.204413)
 
 
 def test_mechanical_test_temperatures_missed_by_the_missing_heat():
     # The paper's box test (Sec. Interpretation): at a fixed force the contraction rises from
-    # 40.3 C to 46.5 C and saturates by 50.0 C. Fitted to the sigmoid through a pouch that is 7.4 K
-    # too cool, the model's contraction rises from the boiling point (34.2 C) to 38 C instead and is
-    # saturated by 40.3 C: the box test is not reproduced (data/pouch_correction.json).
+    # 40.3 C to 46.5 C and saturates by 50.0 C. Fitted to the sigmoid through a pouch that is 7.0 K
+    # too cool, the model's contraction rises from the boiling point (34.2 C) to about 39 C instead
+    # and is saturated by 40.3 C: the box test is not reproduced (data/pouch_correction.json; values
+    # pinned from the fitted constants at the paper's 42 mm chamber).
     T = np.array([34.0, 35.0, 36.0, 38.0, 40.3, 46.5, 50.0]) + ZERO_CELSIUS
     g = vapour.contraction_vs_temperature(T, PAPER)
-    assert_allclose(g, [0.0, 0.03055, 0.09509, 0.18363, 0.203969, 0.203969, 0.203969], atol=1e-4)
+    assert_allclose(g, [0.0, 0.02315, 0.07843, 0.16466, 0.204413, 0.204413, 0.204413], atol=1e-4)
     assert g[4] == g[6]
 
 
@@ -97,13 +99,16 @@ def test_override_correction():
 
 # ---- directions that must hold (issue 3) ---------------------------------------------------------------
 def test_wider_pouches_contract_at_lower_flux():
-    qs = [q_half(scaled_absorber(PAPER, pouch_width_m=w)) for w in (0.04, 0.045, 0.05)]
+    # +-5 mm around the paper's 42 mm chamber; the middle one is the paper's robot (q_half 163.03)
+    w0 = PAPER.pouch_width_m
+    qs = [q_half(scaled_absorber(PAPER, pouch_width_m=w)) for w in (w0 - 0.005, w0, w0 + 0.005)]
     assert qs[0] > qs[1] > qs[2]
-    assert_allclose(qs, [169.70, 163.83, 159.06], atol=0.1)
+    assert_allclose(qs, [169.89, 163.03, 157.56], atol=0.1)
 
 
 def test_longer_pouches_contract_at_lower_flux():
-    qs = [q_half(scaled_absorber(PAPER, pouch_length_m=l)) for l in (0.04, 0.045, 0.05, 0.055)]
+    # up to 50 mm: at 55 mm the disc, scaled to keep its 60 % share of the face, outgrows the 42 mm chamber
+    qs = [q_half(scaled_absorber(PAPER, pouch_length_m=l)) for l in (0.04, 0.045, 0.05)]
     assert np.all(np.diff(qs) < 0)
 
 
@@ -141,10 +146,11 @@ def test_too_little_novec_dries_out_and_caps_contraction():
     full = contraction.contraction_vs_flux(Q, PAPER)
     starved = contraction.contraction_vs_flux(Q, PAPER.with_changes(novec_volume_per_pouch_m3=0.1e-6))
     assert np.all(starved < 0.5 * full)
-    assert starved.max() < 0.09
+    # the 0.1 mL of vapour caps it below half the plateau (0.0940 at 1000 W/m^2 in the 42 mm chamber)
+    assert_allclose(starved.max(), 0.0940, atol=5e-4)
     # with the gas law the pressure barely rises with temperature, so neither does the contraction
     assert starved[2] - starved[1] < 0.02
-    # 0.3 mL still covers the paper pouch's ~27 mL of vapour at its working temperatures
+    # 0.3 mL still covers the paper pouch's ~25 mL of vapour at its working temperatures
     assert_allclose(contraction.contraction_vs_flux(Q, PAPER.with_changes(novec_volume_per_pouch_m3=0.3e-6)), full)
 
 

@@ -13,7 +13,7 @@ from ppsa_designer.constants import (
 )
 from ppsa_designer.errors import InputError
 from ppsa_designer.model.design import paper_design
-from ppsa_designer.physics import heat, transient
+from ppsa_designer.physics import heat, pouch, transient
 
 PAPER = paper_design()
 TA = PAPER.ambient_temperature_k  # 22 C
@@ -136,8 +136,8 @@ def test_plate_flux_errors(kwargs):
 def test_back_conductance_paper_design():
     U = heat.back_conductance(np.array([305.0, 316.55, 330.0]), PAPER)
     # derived series path (module docstring): ~3 W/m^2/K, a quarter of the front face's losses
-    assert_allclose(U, [2.8667, 3.3330, 3.6592], atol=1e-3)
-    front = heat.h_vertical_plate(316.55, TA, 0.045) + 4 * 0.9 * STEFAN_BOLTZMANN * 316.55**3
+    assert_allclose(U, [2.8762, 3.3455, 3.6738], atol=1e-3)  # the paper's 42 mm chamber
+    front = heat.h_vertical_plate(316.55, TA, PAPER.pouch_width_m) + 4 * 0.9 * STEFAN_BOLTZMANN * 316.55**3
     assert U[1] < 0.35 * front
     # a thicker LDPE wall can only insulate more
     assert heat.back_conductance(316.55, PAPER.with_changes(spine_wall_m=5e-4)) < U[1]
@@ -147,10 +147,11 @@ def test_steady_temperature_pinned_and_monotone():
     Q = np.array([0.0, 50.0, 161.737, 250.0, 400.0])
     T = heat.pouch_steady_temperature(Q, PAPER) - ZERO_CELSIUS
     # The energy-conserving optics (a black disc, absorber_absorptance at its bound 1) leave the
-    # pouch at 36.0 C at the sigmoid midpoint, 7.4 K below the centre of the paper's 40.3-46.5 C
-    # box-test window (data/pouch_correction.json: the missing heat, not tuned in); 42.3 C at the
-    # paper's 250 W/m^2 plateau, where the box test says the pouch is saturated (>= 46.5-50 C)
-    assert_allclose(T, [22.0, 27.012, 35.979, 42.318, 52.263], atol=2e-3)
+    # pouch at 36.4 C at the sigmoid midpoint, 7.0 K below the centre of the paper's 40.3-46.5 C
+    # box-test window (data/pouch_correction.json: the missing heat, not tuned in); 42.9 C at the
+    # paper's 250 W/m^2 plateau, where the box test says the pouch is saturated (>= 46.5-50 C).
+    # Pinned at the paper's 42 mm chamber (the disc covers 60 % of its face).
+    assert_allclose(T, [22.0, 27.159, 36.373, 42.882, 53.088], atol=2e-3)
     assert isinstance(heat.pouch_steady_temperature(100.0, PAPER), float)
     # the balance holds
     Tk = T + ZERO_CELSIUS
@@ -165,17 +166,18 @@ def test_steady_temperature_pinned_and_monotone():
 def test_absorptance_override_and_energy_bound():
     half = heat.pouch_steady_temperature(161.737, PAPER, correction={"absorber_absorptance": 0.5})
     assert half < heat.pouch_steady_temperature(161.737, PAPER)
-    # never more than falls on the face: the plate's irradiance (2.06 Q) times at most 1
+    # never more than falls on the face: the plate's irradiance (2.06 Q) times at most 1; the disc
+    # covers 60 % of the paper's 42 x 45 mm face (tests/physics/test_optics.py)
     from ppsa_designer.physics import optics
 
     Q = np.array([50.0, 161.737, 591.0])
     assert np.all(heat.absorbed_flux(Q, PAPER) <= optics.irradiance_from_flux(Q))
-    assert_allclose(heat.absorbed_flux(161.737, PAPER) / optics.irradiance_from_flux(161.737), 0.616, atol=0.01)
+    assert_allclose(heat.absorbed_flux(161.737, PAPER) / optics.irradiance_from_flux(161.737), 0.642, atol=0.01)
 
 
 def test_heat_capacity_paper_pouch():
     C = transient.pouch_heat_capacity(PAPER)
-    assert_allclose(C, 3.2913, atol=1e-3)  # two Mylar layers 0.24, absorber disc 0.23, 1.5 mL Novec 2.73 J/K
+    assert_allclose(C, 3.2689, atol=1e-3)  # two 42 x 45 mm Mylar layers 0.31, absorber disc 0.23, 1.5 mL Novec 2.73 J/K
     liquid = 1.5e-6 * 1400.0 * 1300.0
     assert 0.8 < liquid / C < 0.85
 
@@ -188,7 +190,8 @@ def test_temperature_rate_signs():
     assert abs(rate[2]) < 1e-6
     assert isinstance(transient.pouch_temperature_rate(300.0, Q, PAPER, TA), float)
     # at ambient the whole absorbed power heats the sensible capacity
-    assert_allclose(rate[0], heat.absorbed_flux(Q, PAPER) * 0.045**2 / transient.pouch_heat_capacity(PAPER), rtol=1e-9)
+    face = PAPER.pouch_width_m * PAPER.pouch_length_m
+    assert_allclose(rate[0], heat.absorbed_flux(Q, PAPER) * face / transient.pouch_heat_capacity(PAPER), rtol=1e-9)
     # while the pouch inflates, the latent heat of its vapour slows the rise
     T_inflating = 320.0
     assert transient.pouch_temperature_rate(T_inflating, Q, PAPER, None) < transient.pouch_temperature_rate(
@@ -198,10 +201,10 @@ def test_temperature_rate_signs():
 
 def test_response_time_full_turn_within_35_percent_of_the_paper():
     # Full turn of the robot at ~0.35 m (591 W/m^2): the paper says ~90 s; the model's pouches on
-    # the spine under 5 N reach 90 % of their steady contraction in 68.7 s (0.76 x the paper; the
-    # issue asks for within 35 %).
+    # the spine under 5 N reach 90 % of their steady contraction in 70.7 s (0.79 x the paper; the
+    # issue asks for within 35 %). Pinned at the paper's 42 mm chamber.
     t_turn = transient.response_time(paper_flux(0.35), PAPER)
-    assert_allclose(t_turn, 68.72, atol=0.1)
+    assert_allclose(t_turn, 70.75, atol=0.1)
     assert abs(t_turn / PAPER_FULL_TURN_TIME - 1.0) < 0.35
 
 
@@ -215,12 +218,16 @@ def test_response_time_single_pouch_misses_the_paper_by_the_missing_heat():
     t_single = transient.response_time(paper_flux(0.76), single, load=0.0, backing="insulated")
     assert t_single / PAPER_SINGLE_POUCH_RESPONSE > 10
     assert_allclose(t_single, 4800.0, rtol=0.01)
-    # even with the absorbed power the box-test window needs (x 1.64) the same pouch, filled like the
-    # paper's PPSA (1.5 mL; the test's "equal volumes" are not given), takes 315 s, 3.3 x the paper's
-    t_more = transient.response_time(1.64 * paper_flux(0.76), single, load=0.0, backing="insulated")
-    assert_allclose(t_more, 315.1, atol=0.5)
-    # on the spine under 5 N at 0.76 m the pouch does not contract at all
-    assert np.isinf(transient.response_time(paper_flux(0.76), PAPER))
+    # even with the absorbed power the box-test window needs (x 1.59 at the paper's 42 mm chamber) the
+    # same pouch, filled like the paper's PPSA (1.5 mL; the test's "equal volumes" are not given),
+    # takes 337 s, 3.5 x the paper's
+    need = pouch.fitted_correction_file()["fit"]["absorbed_power_needed_ratio"]
+    assert_allclose(need, 1.59, atol=0.005)
+    t_more = transient.response_time(need * paper_flux(0.76), single, load=0.0, backing="insulated")
+    assert_allclose(t_more, 336.7, atol=0.5)
+    # on the spine under 5 N at 0.76 m the paper's pouch sits at 34.5 C, just above the 34.2 C at which
+    # Novec lifts the load, and takes 1919 s, 20 x the paper's single pouch
+    assert_allclose(transient.response_time(paper_flux(0.76), PAPER), 1919.2, rtol=0.01)
 
 
 def test_response_time_properties():

@@ -42,13 +42,14 @@ def test_lamp_heats_the_film_over_the_whole_face_the_sun_does_not():
     sun = optics.face_optics(PAPER, 1.0, "sun")
     hot = optics.face_optics(PAPER, 1.0, "greybody", 573.15)
     # pinned from the band table (PET_BANDS): the lamp's film share ~0.22 of the face's light, the
-    # sun's under 0.01, a 300 C surface's ~0.6; a black disc over 56 % of the face takes the rest
+    # sun's under 0.01, a 300 C surface's ~0.6; a black disc over 60 % of the face (the 38 mm disc
+    # on the paper's 42 x 45 mm pouch) takes the rest
     assert_allclose(lamp.film, 0.217, atol=0.005)
     assert sun.film < 0.01
     assert hot.film > 0.5
-    assert_allclose(lamp.disc_fraction, np.pi * 0.038**2 / 4 / 0.045**2)
-    # a perfectly black disc and this film absorb at most ~62 % of the lamp's light on the face
-    assert_allclose(lamp.absorbed, 0.616, atol=0.01)
+    assert_allclose(lamp.disc_fraction, np.pi * 0.038**2 / 4 / (0.042 * 0.045))
+    # a perfectly black disc and this film absorb at most ~64 % of the lamp's light on the face
+    assert_allclose(lamp.absorbed, 0.642, atol=0.01)
 
 
 def test_band_strength_uncertainty_moves_absorption_by_a_few_per_cent(monkeypatch):

@@ -13,7 +13,7 @@ from ppsa_designer.physics import fluid, pouch
 from ppsa_designer.physics.vapour import contraction_vs_temperature
 
 PAPER = paper_design()
-W = L = 0.045
+W, L = PAPER.pouch_width_m, PAPER.pouch_length_m  # the paper's 42 mm chamber, 45 mm pitch
 IDEAL = {"force_efficiency": 1.0, "blocked_force_angle": 0.0, "contraction_max": pouch.IDEAL_MAX_CONTRACTION}
 #: A Mylar correction with a blocked-force angle, for the model's properties (the previous fit's
 #: mechanics, scripts/fit_pouch_correction.py before the energy-conserving optics: onset 16.6 kPa
@@ -36,10 +36,11 @@ def test_volume_and_force_identities():
     assert_allclose(pouch.pouch_volume(1e-4, W, L), W * L**2 * 1e-4 / 3, rtol=1e-6)
     assert pouch.pouch_volume(0.0, W, L) == 0.0
     assert np.all(np.diff(pouch.pouch_volume(np.linspace(0, math.pi / 2, 20), W, L)) > 0)
-    # F = p w l cos(theta)/theta; at the paper's plateau (theta 1.15) the ideal pouch needs 6.9 kPa for 5 N
+    # F = p w l cos(theta)/theta; at the paper's plateau (theta 1.15) the ideal 42 x 45 mm pouch needs
+    # 7.4 kPa for 5 N
     th = pouch.angle_of_contraction(0.206)
     assert_allclose(th, 1.1491, atol=1e-4)
-    assert_allclose(5.0 / pouch.ideal_force(1.0, th, W, L), 6932.5, rtol=1e-4)
+    assert_allclose(5.0 / pouch.ideal_force(1.0, th, W, L), 7427.7, rtol=1e-4)
     # consistency with virtual work: F = p dV / (-dL), L = l sin(theta)/theta
     h = 1e-6
     dV = pouch.pouch_volume(th + h, W, L) - pouch.pouch_volume(th - h, W, L)
@@ -75,7 +76,7 @@ def test_ideal_limit_matches_niiyama():
 def test_onset_pressure_proportional_to_load():
     c = pouch.resolve_correction(STIFF)
     onset = 5.0 * c["blocked_force_angle"] / (c["force_efficiency"] * W * L)
-    assert_allclose(onset, 16556, rtol=1e-3)  # 16.6 kPa, 38.4 C at 5 N
+    assert_allclose(onset, 17739, rtol=1e-3)  # 17.7 kPa, 38.7 C at 5 N on the 42 x 45 mm pouch
     g = pouch.contraction_at_pressure(np.array([0.99, 1.01]) * onset, 5.0, PAPER, correction=STIFF)
     assert g[0] == 0.0 and g[1] > 0.0
     # twice the load, twice the onset
@@ -163,12 +164,13 @@ def test_correction_names_and_file():
     c = pouch.fitted_correction()
     assert 0 < c["force_efficiency"] < 1 and 0.2 < c["contraction_max"] < 0.21
     # The thermal constant is an absorptance, never above 1. Even a black disc leaves the pouch
-    # 7.4 K below the paper's box-test window at the sigmoid's midpoint: it sits at its bound and
-    # the file says how much absorbed power is missing (1.64 x); the mechanics then start at the
+    # 7.0 K below the paper's box-test window at the sigmoid's midpoint: it sits at its bound and
+    # the file says how much absorbed power is missing (1.59 x); the mechanics then start at the
     # boiling point (blocked_force_angle at its bound 0).
     assert c["absorber_absorptance"] == 1.0 and doc["fit"]["absorptance_at_bound"] is True
-    assert_allclose(doc["fit"]["midpoint_shortfall_k"], 7.42, atol=0.05)
-    assert_allclose(doc["fit"]["absorbed_power_needed_ratio"], 1.64, atol=0.01)
+    # scripts/fit_pouch_correction.py at the paper's 42 mm chamber (7.4 K, 1.64 x at the old 45 mm)
+    assert_allclose(doc["fit"]["midpoint_shortfall_k"], 7.03, atol=0.05)
+    assert_allclose(doc["fit"]["absorbed_power_needed_ratio"], 1.59, atol=0.01)
     assert c["blocked_force_angle"] == 0.0
 
 
@@ -207,10 +209,11 @@ def test_calibration_consistency_sigmoid_rms():
     # A calibration check, not a validation: the mechanical constants are fitted to this sigmoid.
     # The issue asks for RMS <= 0.01 over 50-400 W/m^2; with the energy-conserving optics the pouch
     # is below Novec's boiling point for fluxes under ~125 W/m^2 (where the sigmoid is still at
-    # 2-10 % of its plateau), so the fit reaches 0.0122: 22 % over the limit, from the same missing
-    # heat (data/pouch_correction.json), not tuned away.
+    # 2-10 % of its plateau), so the fit reaches 0.0101: 1 % over the limit, from the same missing
+    # heat (data/pouch_correction.json), not tuned away. (0.0122 at the old 45 mm chamber: the 42 mm
+    # pouch of the paper's 9 cm strip is warmer, its disc covering 60 % of the face, not 56 %.)
     doc = pouch.fitted_correction_file()
-    assert_allclose(doc["fit"]["rms"], 0.0122, atol=2e-4)
+    assert_allclose(doc["fit"]["rms"], 0.0101, atol=2e-4)
 
 
 @pytest.mark.parametrize(

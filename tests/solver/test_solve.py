@@ -82,11 +82,13 @@ def test_limit_is_never_below_a_design_the_tool_produced():
     r6 = predict.success_radius(k6)
     lim = performance_limit(SolverConfig(starts=1), Goal("success_radius", 1.0))
     assert r6 <= lim["limit"]
-    # and the design for 0.62 m at a reach probability of 0.9 (nominally farther still)
+    # and the design for 0.61 m at a reach probability of 0.9 (nominally farther still). 0.61 m: the
+    # refusal message puts the largest target at that probability at about 0.621 m since the pouch
+    # correction was refitted at the paper's 42 mm chamber (it was 0.644 m with 45 mm, and this used 0.62)
     from ppsa_designer.solver.designer import design_for_goal
 
-    r62 = predict.success_radius(design_for_goal(Goal("success_radius", 0.62), Problem())["design"])
-    assert r62 <= lim["limit"]
+    r61 = predict.success_radius(design_for_goal(Goal("success_radius", 0.61), Problem())["design"])
+    assert r61 <= lim["limit"]
     assert lim["binding"]  # the constraints / bounds that stop it
     with pytest.raises(InfeasibleError) as exc:
         solve(Target("success_radius", 3.0), SolverConfig(starts=1))

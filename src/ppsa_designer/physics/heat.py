@@ -27,7 +27,7 @@ Pouch heat balance (per unit of the pouch's face area A = w l, the pitch times t
     - a: the fraction of G the pouch absorbs, film and disc together, for the lamp's 1260 K
       spectrum (optics.face_optics): never above 1. alpha_d, the disc's effective absorptance, is
       the only thermal calibration constant (``absorber_absorptance``, pouch.CORRECTION_NAMES,
-      bounded to (0, 1]). At the paper's design a = 0.62 with alpha_d = 1.
+      bounded to (0, 1]). At the paper's design a = 0.64 with alpha_d = 1.
     - h_front: Churchill-Chu with the pouch width as the height (a robot lies on the floor, the
       strips on its sides, the faces vertical, the width across them).
     - eps: the face's long-wave emissivity, exchanging with surroundings at T_a (constants.

@@ -43,8 +43,8 @@ def pouch_heat_capacity(design: Any) -> Any:
     """Lumped sensible heat capacity of one pouch [J/K].
 
     Two Mylar layers over the pitch (2 w l t rho c), the absorber disc (areal density x area x c)
-    and the Novec liquid (volume x 1400 kg/m^3 x 1300 J/kg/K). The paper's pouch: about 3.4 J/K,
-    80 % of it the liquid.
+    and the Novec liquid (volume x 1400 kg/m^3 x 1300 J/kg/K). The paper's pouch: about 3.3 J/K,
+    84 % of it the liquid.
     """
     film = 2.0 * face_area(design) * design.film_thickness_m * MYLAR_DENSITY * MYLAR_SPECIFIC_HEAT
     absorber = design.absorber_areal_density_kg_m2 * absorber_area(design) * ABSORBER_SPECIFIC_HEAT
@@ -149,10 +149,11 @@ def response_time(
         Response time [s]: the integral of C_eff(T) / (A (q_abs - losses(T))) dT from ambient to
         the temperature at which the contraction reaches ``fraction`` of its steady value.
         ``inf`` where the steady contraction is zero (the pouch never contracts). At the paper's
-        design (tests/physics/test_heat.py): 68.7 s at 0.35 m (591 W/m^2) under 5 N on the spine,
+        design (tests/physics/test_heat.py): 70.7 s at 0.35 m (591 W/m^2) under 5 N on the spine,
         against the paper's ~90 s full turn; an unloaded 7.0 x 3.7 cm pouch on an insulating block
         at 0.76 m (137 W/m^2) sits at Novec's boiling point and takes ~4800 s, against the paper's
-        95 s absorber test (the missing heat, docs/model.md). Under 5 N at 0.76 m it never contracts.
+        95 s absorber test (the missing heat, docs/model.md). Under 5 N at 0.76 m it barely passes
+        the boiling point and takes ~1900 s.
     """
     if backing not in BACKINGS:
         raise InputError("backing", backing, "must be one of " + ", ".join(BACKINGS))

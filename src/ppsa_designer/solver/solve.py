@@ -23,7 +23,7 @@ from ppsa_designer.solver.optimise import Evaluator, Goal, Optimum, Problem, loa
 PAPER_SUCCESS_RADIUS = 0.5 * (PAPER_HIT_OFFSET_REACHED + PAPER_HIT_OFFSET_MISSED)
 #: The target of ``ppsa-design design`` with none given [m]: the largest offset from which the paper's
 #: robot reached the lamp in its hit test (Fig. 7, 0.59 m). Not the bracket's middle: at the default
-#: reach probability of 0.9 the energy-conserving physics model's largest target is about 0.64 m
+#: reach probability of 0.9 the energy-conserving physics model's largest target is about 0.62 m
 #: (tests/solver/test_solve.py), so a default design for 0.665 m would be refused.
 DEFAULT_DESIGN_RADIUS = PAPER_HIT_OFFSET_REACHED
 

@@ -345,7 +345,7 @@ def calibrate_absorptance(data: str | Path, design: Design, *, lamp: LampProfile
     The mechanical constants stay at their fitted values; least squares over the physics chain
     (physics.contraction.contraction_vs_flux) at the design's load and room. A fit at the bound 1
     means the data need more heat than the film and a black disc can absorb: the warning says so
-    (missing physics, e.g. the paper's own data need 1.64 x; data/pouch_correction.json).
+    (missing physics, e.g. the paper's own data need 1.59 x; data/pouch_correction.json).
 
     Parameters
     ----------
