@@ -69,11 +69,12 @@ print(f"at the sigmoid's midpoint the pouch absorbs {b['absorbed_w']['total']:.3
 
 `design_robot` back-solves the least change from the paper's robot that reaches the target,
 re-simulates it (within 2 %) and checks every feasibility constraint. Here: a robot whose success
-radius is 0.62 m, a little less than the paper's.""",
+radius is 0.61 m, a little less than the paper's 0.66 m (at the default reach probability of 0.9 the
+largest target is about 0.62 m).""",
     ),
     (
         "code",
-        """result = ppsa.design_robot(success_radius=0.62)
+        """result = ppsa.design_robot(success_radius=0.61)
 d = result.design
 print(f"pouch {d.pouch_length_m * 1e3:.1f} x {d.pouch_width_m * 1e3:.1f} mm, "
       f"spine {d.spine_diameter_m * 1e3:.1f} mm at {d.backbone_pressure_pa / 1e3:.2f} kPa")
@@ -150,7 +151,7 @@ tiled 1:1 PDF), microweldr weld files, the checklist, a 3-D preview and a manife
 from pathlib import Path
 
 with tempfile.TemporaryDirectory() as tmp:
-    files_written = result.write(Path(tmp) / "robot-0.62")
+    files_written = result.write(Path(tmp) / "robot-0.61")
 files_written""",
     ),
 ]
