@@ -38,7 +38,9 @@ PET_STRENGTH_TEMPERATURE = 25.0 + ZERO_CELSIUS
 #: VIII Division 2 with Section II Part D (Table 5A basis): the allowable membrane stress is the
 #: smaller of S_u / 2.4 and S_y / 1.5. Oriented PET film has no distinct yield point; its stress at
 #: 5 % strain (F-5, 10 kg/mm^2 at 25 C) is a deformation, not a failure, limit, so the tensile
-#: branch is used (on F-5 / 1.5 the paper's robot would fail at its own 0.35 m speed test).
+#: branch is used (on F-5 / 1.5 the paper's robot would fail at its own 0.35 m speed test; on the
+#: tensile branch it sits at the limit there, 67.6 MPa against 67.4 MPa, margin -0.2 %, after the
+#: 42 mm chamber's refit: the check is as strict as the hottest point the paper's robot survived).
 FILM_SAFETY_FACTOR = 2.4
 #: Fraction of the success radius at which the hit test's path is taken for the film checks (the
 #: reaching case the response check also uses).
@@ -47,8 +49,8 @@ FILM_CHECK_OFFSET_FRACTION = 0.9
 #: (CHOICE: Novec 7000 permeates and evaporates while the pouch is sealed; 2 x leaves half spare).
 FILL_SAFETY_FACTOR = 2.0
 #: Fraction of the spine circumference the two folded PPSA strips may cover [-] (they must not
-#: overlap when the tube is inverted with the strips inside). 1.0: the paper's strips (4.8 cm folded,
-#: two on a 3.2 cm tube) already cover 96 % of it and were built.
+#: overlap when the tube is inverted with the strips inside). 1.0: the paper's strips (4.5 cm folded,
+#: two on a 3.2 cm tube) already cover 90 % of it and were built.
 PACKING_FILL = 1.0
 #: Default tip growth speed for the response-time check [m/s] (CHOICE: the paper does not give it;
 #: its hit tests let the robot "move until it reaches the target or stops moving", i.e. slow,
@@ -222,7 +224,7 @@ def design_constraints(
             "mm",
             "upper",
             "two folded strips on opposite sides must not overlap around the spine's circumference "
-            "(the paper's cover 96 %)",
+            "(the paper's cover 90 %)",
         )
     )
     out.append(_response_constraint(design, Ta, growth_speed, calibration, model, radius_hit))
