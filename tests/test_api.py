@@ -84,18 +84,19 @@ def test_errors_are_the_command_lines(tmp_path):
         ppsa.export("paper", tmp_path / "taken")  # never over an existing folder without force
 
 
-def test_confidence_is_passed_to_a_solver_that_designs_for_it():
-    import inspect
-
-    from ppsa_designer.solver.pipeline import design_and_verify
-
-    if "confidence" in inspect.signature(design_and_verify).parameters:
-        r = ppsa.design_robot(success_radius=0.55, confidence=0.9)
-        assert r.to_dict()["target"]["success_radius_m"] == pytest.approx(0.55)
-    else:
-        with pytest.raises(ppsa.InputError) as e:
-            ppsa.design_robot(success_radius=0.55, confidence=0.9)
-        assert e.value.field == "confidence"
+def test_confidence_nominal_and_progress_reach_the_solver():
+    # the paper's robot reaches 0.55 m nominally and at 0.9: no search, the target kept as asked
+    seen = []
+    r = ppsa.design_robot(success_radius=0.55, confidence=0.9, progress=lambda s, f: seen.append(f))
+    assert r.to_dict()["target"]["success_radius_m"] == pytest.approx(0.55)
+    assert r.to_dict()["target"]["confidence"] == 0.9
+    assert seen and seen[-1] == 1.0 and all(a <= b for a, b in zip(seen, seen[1:]))
+    n = ppsa.design_robot(success_radius=0.55, nominal=True)
+    assert n.to_dict()["target"]["confidence"] is None
+    assert 0.0 <= n.to_dict()["reach_probability"]["estimate"] <= 1.0  # reported even when not asked for
+    with pytest.raises(ppsa.InputError) as e:
+        ppsa.design_robot(success_radius=0.55, confidence=1.0)
+    assert e.value.field == "confidence"
 
 
 def test_every_module_declares_all_and_its_names_exist():

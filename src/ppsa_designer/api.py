@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:  # pragma: no cover - names for the type checker only
     import matplotlib.figure
 
+    from ppsa_designer.io.progress import ProgressHook
     from ppsa_designer.model.calibration import Calibration
     from ppsa_designer.model.design import Design
     from ppsa_designer.model.scene import Scene
@@ -365,15 +366,18 @@ def design_robot(
     calibration: Calibration | str | Path | None = None,
     model: str = "physics",
     growth_speed: float | None = None,
-    confidence: float | None = None,
+    confidence: float = 0.9,
+    nominal: bool = False,
     tolerance: bool = False,
     samples: int = 2000,
+    progress: ProgressHook | None = None,
 ) -> DesignResult:
     """Back-solve a design for a target, verify it with the forward simulator and check it.
 
-    The solver finds the least relative change from the paper's robot that meets the target within
-    the buildable bounds, re-simulates it (within 2 % of the target) and checks every feasibility
-    constraint (``docs/model.md``, sections 6-7).
+    The solver finds the least relative change from the paper's robot that meets the target at the
+    reach probability ``confidence`` within the buildable bounds, re-simulates it, checks it with a
+    fresh Monte Carlo and checks every feasibility constraint (``docs/model.md``, sections 6-7):
+    what ``ppsa-design design`` does.
 
     Parameters
     ----------
@@ -395,14 +399,18 @@ def design_robot(
         The contraction model.
     growth_speed : float, optional
         Tip growth speed for the response check [m/s] (default 0.001).
-    confidence : float, optional
-        Probability [-] with which a robot built within the tolerances must reach the target, for
-        a solver that designs for it (``ppsa-design design --confidence``); default the solver's.
-        A solver that designs for the nominal model only refuses it (InputError).
+    confidence : float
+        Probability [-] in (0, 1) with which a robot built within the tolerances must reach the
+        target (``ppsa-design design --confidence``; default 0.9, README "Reach probability").
+    nominal : bool
+        Design for the nominal target only (``--nominal``); the reach probability is still reported.
     tolerance : bool
         Also run the Monte Carlo over fabrication and set-up tolerances.
     samples : int
         Monte Carlo samples.
+    progress : callable, optional
+        ``progress(stage, fraction)``, told at each stage of the search and the verification
+        (``ppsa_designer.io.progress``); it changes no result.
 
     Returns
     -------
@@ -411,8 +419,8 @@ def design_robot(
     Raises
     ------
     InfeasibleError
-        The target is out of reach or the solved design fails a constraint (the message names it
-        and the nearest feasible request).
+        The target is out of reach or the solved design fails a constraint (the message names it;
+        ``nearest`` is the largest target estimated at the probability, ``limit`` the nominal one).
 
     References
     ----------
@@ -428,6 +436,7 @@ def design_robot(
     True
     """
     from ppsa_designer.errors import InfeasibleError
+    from ppsa_designer.solver.designer import check_confidence
     from ppsa_designer.solver.pipeline import design_and_verify
     from ppsa_designer.solver.solve import SolverConfig, load_config
 
@@ -435,18 +444,15 @@ def design_robot(
     assert tgt is not None  # default_paper: the paper's reached offset when no target is given
     cal = _calibration(calibration)
     cfg = config if isinstance(config, SolverConfig) else load_config(config)
-    extra: dict[str, Any] = {}
-    if confidence is not None:
-        import inspect
-
-        from ppsa_designer.errors import InputError
-
-        if "confidence" not in inspect.signature(design_and_verify).parameters:
-            raise InputError("confidence", confidence, "this solver designs for the nominal model only; omit it")
-        extra["confidence"] = confidence
-    res = design_and_verify(tgt, cfg, cal, _model(model), growth_speed, **extra)
+    conf = None if nominal else check_confidence(confidence)
+    res = design_and_verify(tgt, cfg, cal, _model(model), growth_speed, conf, progress=progress)
     if not res["feasible"]:
-        raise InfeasibleError(res["message"], constraint=res.get("binding"), nearest=res.get("limit"))
+        raise InfeasibleError(
+            res["message"],
+            constraint=res.get("binding"),
+            nearest=res.get("nearest", res.get("limit")),
+            limit=res.get("limit"),
+        )
     rob = None
     if tolerance:
         from ppsa_designer.solver.robustness import robustness as run
