@@ -59,3 +59,19 @@ def test_shell_completion_completes_command_names():
            "COMP_WORDS": "ppsa-design si", "COMP_CWORD": "1"}  # fmt: skip
     r = subprocess.run([sys.executable, "-m", "ppsa_designer"], capture_output=True, text=True, env=env, timeout=60)
     assert r.returncode == 0 and r.stdout.split() == ["simulate"]
+
+
+def test_design_shows_a_progress_bar_only_on_a_terminal(monkeypatch, capsys):
+    import sys
+
+    from ppsa_designer.cli._common import terminal_progress
+
+    with terminal_progress("designing") as hook:
+        assert hook is None  # stderr is not a terminal under pytest: nothing is drawn
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    with terminal_progress("designing") as hook:
+        assert callable(hook)
+        hook("optimising: start 1 of 2 (base design), step 1 of at most 10", 0.25)
+        hook("x" * 200, 1.0)  # long stage names are cut, not wrapped
+    out = capsys.readouterr()
+    assert out.out == ""  # the bar never touches stdout (--json stays clean)

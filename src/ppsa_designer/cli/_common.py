@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -13,6 +15,7 @@ from ppsa_designer.errors import InputError
 from ppsa_designer.io.jsonfmt import dumps
 
 if TYPE_CHECKING:
+    from ppsa_designer.io.progress import ProgressHook
     from ppsa_designer.solver.solve import Target
 
 DESIGN_HELP = "Design: the word 'paper' (the paper's robot, default) or a path to a design JSON file."
@@ -52,6 +55,36 @@ def emit(obj: Any, as_json: bool, text: str) -> None:
         typer.echo(dumps(obj), nl=False)
     else:
         typer.echo(text)
+
+
+@contextlib.contextmanager
+def terminal_progress(label: str) -> Iterator[ProgressHook | None]:
+    """A progress bar on stderr while the block runs, when stderr is a terminal; yields the hook to
+    pass as the library's ``progress=`` (None otherwise: pipes, files and tests see nothing). The bar
+    is removed when the block ends, so what the command prints afterwards stands alone."""
+    import sys
+
+    if not sys.stderr.isatty():
+        yield None
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    bar = Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TextColumn("{task.percentage:>3.0f} %"),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+        transient=True,
+    )
+    with bar:
+        task = bar.add_task(label, total=1.0)
+
+        def hook(stage: str, fraction: float) -> None:
+            bar.update(task, completed=fraction, description=stage if len(stage) <= 70 else stage[:69] + "...")
+
+        yield hook
 
 
 def positive(name: str, value: float | None, *, allow_zero: bool = False, limit: str | None = None) -> None:
@@ -174,4 +207,5 @@ __all__ = [
     "option_message",
     "positive",
     "target_from_options",
+    "terminal_progress",
 ]

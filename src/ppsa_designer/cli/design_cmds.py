@@ -25,6 +25,7 @@ from ppsa_designer.cli._common import (
     emit,
     positive,
     target_from_options,
+    terminal_progress,
 )
 
 
@@ -103,19 +104,21 @@ def design(
     fab_opts = {"sheet_mm": sheet_mm, "kerf_mm": kerf, "page": page_name, "bed_mm": bed_mm}
     check_options(sheet_mm, kerf, page_name)
     check_bed(bed_mm)
-    result = run_design(
-        tgt,
-        cfg,
-        cal,
-        model,
-        growth_speed=growth_speed,
-        confidence=conf,
-        out=out,
-        force=force,
-        fab_opts=fab_opts,
-        tolerance_samples=samples if tolerance else None,
-        inputs=(config, calibration, scene),
-    )
+    with terminal_progress("designing") as progress:
+        result = run_design(
+            tgt,
+            cfg,
+            cal,
+            model,
+            growth_speed=growth_speed,
+            confidence=conf,
+            out=out,
+            force=force,
+            fab_opts=fab_opts,
+            tolerance_samples=samples if tolerance else None,
+            inputs=(config, calibration, scene),
+            progress=progress,
+        )
     public = {k: v for k, v in result.items() if not k.startswith("_")}
     emit(public, as_json, _design_text(public, tgt, scene, samples))
 
