@@ -180,9 +180,10 @@ def robustness(
         show = sys.stderr.isatty() and samples * 12 >= PROGRESS_MIN_SIMS
     bar = None
     if show:
+        from rich.console import Console
         from rich.progress import Progress
 
-        bar = Progress(transient=True, console=None)
+        bar = Progress(transient=True, console=Console(stderr=True))  # stdout stays the command's output
         bar.start()
         task = bar.add_task("Monte Carlo", total=steps)
     done = 0
