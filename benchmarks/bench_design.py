@@ -3,7 +3,9 @@
 
     python benchmarks/bench_design.py [--explore-samples N] [--json]
 
-Robust design: `design_and_verify` for the paper's success radius at the default confidence 0.9,
+Robust design: `design_and_verify` for the default target (solve.DEFAULT_DESIGN_RADIUS, 0.59 m: what a
+plain `ppsa-design design` asks; the paper's bracket middle, 0.665 m, is beyond the P = 0.9 limit of
+about 0.62 m) at the default confidence 0.9,
 in this process after one warm-up design for another target (imports loaded, the target's section
 models not cached), default config (2 starts). Explore: the library's `explore` on every local core,
 N samples (default 10000; the README states N). The ratio lines compare with the asked limits.
@@ -32,12 +34,12 @@ def main() -> None:
     from ppsa_designer.sim import predict
     from ppsa_designer.solver.explore import explore
     from ppsa_designer.solver.pipeline import design_and_verify
-    from ppsa_designer.solver.solve import PAPER_SUCCESS_RADIUS, SolverConfig, Target
+    from ppsa_designer.solver.solve import DEFAULT_DESIGN_RADIUS, SolverConfig, Target
 
     design_and_verify(Target("success_radius", 0.5), SolverConfig(starts=1), confidence=None)  # warm up
     predict._cached_model.cache_clear()
     t0 = time.perf_counter()
-    res = design_and_verify(Target("success_radius", PAPER_SUCCESS_RADIUS), SolverConfig(), confidence=0.9)
+    res = design_and_verify(Target("success_radius", DEFAULT_DESIGN_RADIUS), SolverConfig(), confidence=0.9)
     robust_s = time.perf_counter() - t0
     robust = {
         "seconds": robust_s,
@@ -74,7 +76,8 @@ def main() -> None:
         return
     p = robust["reach_probability"]
     print(
-        f"robust design at P = 0.9 (paper's radius): {robust_s:.1f} s, {robust['evaluations']} forward evaluations, "
+        f"robust design at P = 0.9 (default target {DEFAULT_DESIGN_RADIUS:g} m): {robust_s:.1f} s, "
+        f"{robust['evaluations']} forward evaluations, "
         f"reach probability {p['estimate']:.3f} [{p['ci_low']:.3f}, {p['ci_high']:.3f}]; "
         f"{robust_s / 15:.2f} x the 15 s asked"
     )
