@@ -9,6 +9,6 @@ def pytest_terminal_summary(terminalreporter):
     kit = sys.modules.get("fuzzkit")
     if kit is None or not kit.STATS:
         return
-    terminalreporter.section("fuzz statistics (tests/test_fuzz_*.py)")
+    terminalreporter.section("fuzz statistics (tests/fuzz/test_fuzz_*.py)")
     for line in kit.summary():
         terminalreporter.write_line(line)

@@ -1,4 +1,4 @@
-"""Shared parts of the property-based fuzz suite (tests/test_fuzz_*.py).
+"""Shared parts of the property-based fuzz suite (tests/fuzz/test_fuzz_*.py).
 
 The contract every generated request must keep (issue 12, README "Exit codes and limits"):
 exit 0, 2 or 3 only (and 4, ``verify``'s documented FAIL verdict, for ``verify``: its report is

@@ -21,7 +21,7 @@ from ppsa_designer.cli import main
 from ppsa_designer.web import lib as web_lib  # the app calls the library through this module
 from ppsa_designer.web.app import MAX_BODY_BYTES, MAX_SMALL_UPLOAD_BYTES, create_app
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = resources.files("ppsa_designer.data.examples")
 
 
