@@ -15,7 +15,7 @@ flux margin of at least the required one (:func:`scene_flux_margin`).
 Method. The continuous variables are mapped onto the unit cube (log scale for sizes, so a step is a
 relative change; linear for the strip gap, which may be 0) and SLSQP (scipy.optimize.minimize) runs
 from several starts: the base design and scrambled Sobol points (scipy.stats.qmc). Why SLSQP: the
-forward model costs ~0.1 s per new design (a tabulated section model and a 1 mm success-radius
+forward model costs ~50-80 ms per new design (a tabulated section model and a 1 mm success-radius
 search), so an optimiser must get by with a few hundred evaluations; SLSQP uses gradients
 (forward differences of 5 % of each variable's range, large enough to see through the success
 radius's 1 mm steps) and handles the nonlinear inequality constraints directly, where
