@@ -16,7 +16,8 @@ def test_paper_robot_misses_the_lab_layout_and_a_designed_one_reaches():
     goal = scene_goal(EXAMPLE)
     assert scene_flux_margin(paper_design(), goal.scene, 0) < 0  # the paper's robot misses
     # at an even chance: at the default 0.9 this scene is out of reach for every buildable design
-    # (the tolerance model needs about 25 % more nominal reach than any design has at this lamp)
+    # (a 0.9 design needs ~17 % more nominal reach than its target; the best buildable design reaches
+    # only ~9 % farther than the paper's robot: README, "The design solver")
     out = design_for_goal(goal, Problem(starts=1), confidence=0.5)
     d = out["design"]
     assert scene_flux_margin(d, goal.scene, 0) > 0
