@@ -108,6 +108,9 @@ def test_fields_hold_the_paper_design_and_the_solver_bounds(client: TestClient) 
     assert set(f["objectives"]) == {"least_change", "least_novec", "least_film", "fastest_response", "most_robust"}
     assert f["objective"] == "least_change" and f["confidence"] == 0.9
     assert {"film_thickness_m", "pouches_per_ppsa", "ppsas_per_side"} <= set(f["free"])
+    # the page starts from the command's default target, which the default reach probability can meet
+    # (the paper's bracket middle, 0.665 m, is past the P = 0.9 limit)
+    assert f["default_success_radius_m"] == 0.59 < f["paper_success_radius_m"]
 
 
 # ---- forward model: the CLI's JSON text -----------------------------------------------------

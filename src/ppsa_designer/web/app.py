@@ -541,6 +541,8 @@ def create_app(workers: int = DEFAULT_WORKERS) -> FastAPI:
                 "free": list(FREE_CHOICES),
                 "bounds": {k: list(v) for k, v in L.DEFAULT_BOUNDS.items()},
                 "paper_success_radius_m": L.PAPER_SUCCESS_RADIUS,
+                # what `ppsa-design design` designs for without a target (the page's starting value)
+                "default_success_radius_m": L.DEFAULT_DESIGN_RADIUS,
                 "objectives": {k: L.OBJECTIVE_HELP.get(k, k) for k in L.OBJECTIVES},
                 "objective": L.DEFAULT_OBJECTIVE,
                 "confidence": L.DEFAULT_CONFIDENCE,

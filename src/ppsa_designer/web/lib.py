@@ -40,7 +40,7 @@ from ppsa_designer.solver.designer import DEFAULT_CONFIDENCE, check_confidence, 
 from ppsa_designer.solver.optimise import DEFAULT_OBJECTIVE, OBJECTIVE_HELP, OBJECTIVES, VARIABLES
 from ppsa_designer.solver.pipeline import check_design, run_design
 from ppsa_designer.solver.robustness import DEFAULT_SAMPLES, robustness
-from ppsa_designer.solver.solve import PAPER_SUCCESS_RADIUS, SolverConfig, Target, load_config
+from ppsa_designer.solver.solve import DEFAULT_DESIGN_RADIUS, PAPER_SUCCESS_RADIUS, SolverConfig, Target, load_config
 from ppsa_designer.verify.csvdata import VERIFY_KINDS, read_csv
 from ppsa_designer.verify.report import render_html, write_report
 from ppsa_designer.verify.verification import verify
@@ -84,6 +84,7 @@ DEFAULT_FREE = tuple(DEFAULT_BOUNDS)
 __all__ = [
     "DEFAULT_BOUNDS",
     "DEFAULT_CONFIDENCE",
+    "DEFAULT_DESIGN_RADIUS",
     "DEFAULT_FREE",
     "DEFAULT_OBJECTIVE",
     "DEFAULT_SAMPLES",

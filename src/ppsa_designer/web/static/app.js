@@ -330,6 +330,7 @@ async function start() {
   $("objective").innerHTML = Object.entries(f.objectives).map(([k, h]) =>
     `<option value="${k}" title="${h}"${k === f.objective ? " selected" : ""}>${k.replaceAll("_", " ")}</option>`).join("");
   $("confidence").value = f.confidence;
+  $("target_value").value = f.default_success_radius_m;  // the command's default target
   $("target-scene-file").addEventListener("change", async (ev) => {
     const file = ev.target.files[0];
     state.targetScene = file ? { name: file.name, text: await file.text() } : null;
