@@ -52,16 +52,16 @@ spine) sets its temperature; Novec 7000 boils at 34 C.""",
     ),
     (
         "code",
-        """import numpy as np
-
-for q in (100.0, 161.7, 250.0):
+        """for q in (100.0, 161.7, 250.0):
     t = ppsa.pouch_steady_temperature(q, paper)
     print(f"flux {q:5.1f} W/m^2 -> pouch at {t - 273.15:.1f} C")
 
 b = ppsa.pouch_energy_balance(paper, flux=161.7)  # what `ppsa-design pouch` prints
-print(f"at the sigmoid's midpoint the pouch absorbs {b['absorbed_w']['total']:.3f} W "
-      f"(film {b['absorbed_w']['film']:.3f} W, disc {b['absorbed_w']['disc']:.3f} W) and loses as much: "
-      f"residual {b['balance_residual']:.0e}")""",
+print(
+    f"at the sigmoid's midpoint the pouch absorbs {b['absorbed_w']['total']:.3f} W "
+    f"(film {b['absorbed_w']['film']:.3f} W, disc {b['absorbed_w']['disc']:.3f} W) and loses as much: "
+    f"residual {b['balance_residual']:.0e}"
+)""",
     ),
     (
         "md",
@@ -76,8 +76,10 @@ largest target is about 0.62 m).""",
         "code",
         """result = ppsa.design_robot(success_radius=0.61)
 d = result.design
-print(f"pouch {d.pouch_length_m * 1e3:.1f} x {d.pouch_width_m * 1e3:.1f} mm, "
-      f"spine {d.spine_diameter_m * 1e3:.1f} mm at {d.backbone_pressure_pa / 1e3:.2f} kPa")
+print(
+    f"pouch {d.pouch_length_m * 1e3:.1f} x {d.pouch_width_m * 1e3:.1f} mm, "
+    f"spine {d.spine_diameter_m * 1e3:.1f} mm at {d.backbone_pressure_pa / 1e3:.2f} kPa"
+)
 print({k: round(v, 3) for k, v in result.verified.items()})
 [(c["name"], round(c["margin"], 2)) for c in result.constraints]""",
     ),
@@ -106,8 +108,10 @@ the built robots reach from there; the offset reached with 90 % probability is w
     (
         "code",
         """rob = ppsa.robustness(d, offset_m=result.verified["success_radius_m"], samples=500)
-print(f"{100 * rob.probability_at_design_offset:.0f} % reach from the design offset; "
-      f"90 % reach from up to {rob.offset_90_percent_m:.3f} m")
+print(
+    f"{100 * rob.probability_at_design_offset:.0f} % reach from the design offset; "
+    f"90 % reach from up to {rob.offset_90_percent_m:.3f} m"
+)
 plots.robustness_figure(rob)""",
     ),
     (

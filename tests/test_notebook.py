@@ -30,3 +30,17 @@ def test_notebook_executes_and_shows_its_figures(tmp_path):
     assert len(images) == 4  # hit test of the paper's robot and of the new design, robustness, verification
     text = "".join(o.get("text", "") for o in outputs)
     assert "out of reach" in text and ("PASS" in text or "FAIL" in text)
+
+
+def test_notebook_is_what_its_script_writes(tmp_path):
+    # scripts/make_notebook.py is the notebook's source: the committed file must be its output, byte for byte
+    import importlib.util
+
+    script = NOTEBOOK.parent.parent / "scripts" / "make_notebook.py"
+    spec = importlib.util.spec_from_file_location("make_notebook", script)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = tmp_path / "notebook.ipynb"
+    nbformat.write(mod.build(), out)
+    assert out.read_bytes() == NOTEBOOK.read_bytes()
