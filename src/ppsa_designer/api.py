@@ -457,7 +457,7 @@ def design_robot(
     if tolerance:
         from ppsa_designer.solver.robustness import robustness as run
 
-        rob = RobustnessResult.from_dict(run(res["_design"], tgt, cal, model, samples=samples, progress=False))
+        rob = RobustnessResult.from_dict(run(res["_design"], tgt, cal, model, samples=samples))
     return DesignResult(
         data={k: v for k, v in res.items() if not k.startswith("_")},
         design=res["_design"],
@@ -578,7 +578,7 @@ def robustness(
     tgt = _target(offset_m, None, lamp_scale, None, default_paper=False)
     if tgt is None and lamp_scale != 1.0:
         tgt = Target("success_radius", predict.success_radius(d, cal, lamp_scale, _model(model)), lamp_scale)
-    return RobustnessResult.from_dict(run(d, tgt, cal, _model(model), samples=samples, progress=False))
+    return RobustnessResult.from_dict(run(d, tgt, cal, _model(model), samples=samples))
 
 
 def simulate(

@@ -239,7 +239,8 @@ def robustness(
         from ppsa_designer.sim import predict
 
         tgt = Target("success_radius", predict.success_radius(d, cal, lamp_scale, model), lamp_scale)
-    r = run(d, tgt, cal, model, samples=samples)
+    with terminal_progress("Monte Carlo") as progress:
+        r = run(d, tgt, cal, model, samples=samples, progress=progress)
     emit(r, as_json, "\n".join(_robustness_lines(r, samples)))
 
 

@@ -21,7 +21,6 @@ radius), the probability at nearby offsets, and the offset reached with 90 % pro
 from __future__ import annotations
 
 import math
-import sys
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -50,7 +49,6 @@ SEED = 20230118  # fixed seed (the paper's arXiv date) so reruns are identical
 DEFAULT_SAMPLES = 2000
 #: Offsets, as fractions of the design offset, at which the probability is also reported.
 OFFSET_FRACTIONS = (0.8, 0.9, 1.0, 1.1)
-PROGRESS_MIN_SIMS = 50_000  # show a progress bar (stderr, terminal only) from this many simulations
 
 
 def _half_max_flux(sm: SectionModel) -> float:
@@ -124,16 +122,15 @@ def robustness(
     *,
     samples: int = DEFAULT_SAMPLES,
     offset_m: float | None = None,
-    progress: bool | ProgressHook | None = None,
+    progress: ProgressHook | Stages | None = None,
 ) -> dict[str, Any]:
     """Probability of reaching the target under :data:`TOLERANCES` (module docstring).
 
     ``target`` is a solve.Target (its lamp scale applies; for a curvature target the design's
     success radius is the design offset) or None; ``offset_m`` overrides the design offset [m].
 
-    ``progress``: None shows a progress bar on a terminal (stderr) for runs of at least
-    :data:`PROGRESS_MIN_SIMS` simulations, True or False always or never; a hook (io/progress.py)
-    is told as each of its offsets is grown instead (the caller shows progress its own way; no bar).
+    ``progress``: a hook (io/progress.py) told as each of its offsets is grown; the caller shows
+    it (the command line's bar is cli/_common.terminal_progress).
     """
     from ppsa_designer.errors import InputError
     from ppsa_designer.io import limits
@@ -151,12 +148,8 @@ def robustness(
             samples,
             f"must be a whole number from {limits.MIN_SAMPLES} to {limits.MAX_SAMPLES} ({limits.cite('MAX_SAMPLES')})",
         )
-    # a hook (a Stages without one counts as none, so the bar's default holds)
-    hook = Stages.of(progress) if callable(progress) else None
-    if hook is not None and not hook:
-        hook = None
-    if hook is not None:
-        hook(f"tolerance Monte Carlo of {samples} robots: drawing their tolerances", 0.0)
+    hook = Stages.of(progress or None)  # (False, from older callers, means none)
+    hook(f"tolerance Monte Carlo of {samples} robots: drawing their tolerances", 0.0)
     cal = calibration or IDENTITY
     lamp_scale = getattr(target, "lamp_scale", 1.0) if target is not None else 1.0
     if offset_m is None:
@@ -172,48 +165,26 @@ def robustness(
     kw = {k: pert[k] for k in ("flux_gain", "flux_offset", "bend_gain")}
 
     steps = len(OFFSET_FRACTIONS) + 8
-    if hook is not None:
-        show = False
-    elif isinstance(progress, bool):
-        show = progress
-    else:
-        show = sys.stderr.isatty() and samples * 12 >= PROGRESS_MIN_SIMS
-    bar = None
-    if show:
-        from rich.console import Console
-        from rich.progress import Progress
-
-        bar = Progress(transient=True, console=Console(stderr=True))  # stdout stays the command's output
-        bar.start()
-        task = bar.add_task("Monte Carlo", total=steps)
     done = 0
 
     def prob(off: float) -> float:
         nonlocal done
-        if hook is not None:
-            hook(f"tolerance Monte Carlo of {samples} robots: offset {done + 1} of {steps}", done / steps)
+        hook(f"tolerance Monte Carlo of {samples} robots: offset {done + 1} of {steps}", done / steps)
         r = hit_test(sm, np.full(samples, off), lamp_scale=lamp_scale, calibration=cal, **kw).reached
         done += 1
-        if bar is not None:
-            bar.advance(task)
         return float(r.mean())
 
-    try:
-        curve = [{"offset_m": f * offset_m, "probability": prob(f * offset_m)} for f in OFFSET_FRACTIONS]
-        # offset reached with 90 % probability: bisection with the same samples (common random numbers)
-        lo, hi = 0.0, offset_m * 1.2
-        for _ in range(8):
-            mid = 0.5 * (lo + hi)
-            if prob(mid) >= 0.9:
-                lo = mid
-            else:
-                hi = mid
-    finally:
-        if bar is not None:
-            bar.stop()
+    curve = [{"offset_m": f * offset_m, "probability": prob(f * offset_m)} for f in OFFSET_FRACTIONS]
+    # offset reached with 90 % probability: bisection with the same samples (common random numbers)
+    lo, hi = 0.0, offset_m * 1.2
+    for _ in range(8):
+        mid = 0.5 * (lo + hi)
+        if prob(mid) >= 0.9:
+            lo = mid
+        else:
+            hi = mid
     at_design = next(c["probability"] for c in curve if c["offset_m"] == offset_m)
-    if hook is not None:
-        hook(f"tolerance Monte Carlo of {samples} robots: {at_design:.1%} reach from {offset_m:.3f} m", 1.0)
+    hook(f"tolerance Monte Carlo of {samples} robots: {at_design:.1%} reach from {offset_m:.3f} m", 1.0)
     s = pert["samples"]
     return {
         "samples": samples,
@@ -228,4 +199,4 @@ def robustness(
     }
 
 
-__all__ = ["DEFAULT_SAMPLES", "OFFSET_FRACTIONS", "PROGRESS_MIN_SIMS", "SEED", "TOLERANCES", "robustness"]
+__all__ = ["DEFAULT_SAMPLES", "OFFSET_FRACTIONS", "SEED", "TOLERANCES", "robustness"]
