@@ -887,6 +887,7 @@ def optimise(
         def exact(d: Design) -> float:
             return ev.objective(d, 0.0)
 
+    stages = Stages.of(progress)
     base_eval = ev.evaluate(ev.base)
     if not base_eval.ok:
         raise InfeasibleError("the base design cannot be evaluated by the model", constraint="base")
@@ -896,7 +897,6 @@ def optimise(
         start = StartResult(
             "base design (meets the goal: change 0 is the global minimum)", 0.0, True, _worst(base_eval), 0
         )
-        stages = Stages.of(progress)
         stages("optimising: the base design already meets the target and every constraint, no search", 0.0)
         return _rounded_optimum(ev, base_eval, [start], objective_name or prob.objective, stages)
     from scipy.stats import qmc
@@ -911,7 +911,6 @@ def optimise(
         points += [(f"sobol {i + 1}", sob[i]) for i in range(n_starts - 1)]
     results: list[StartResult] = []
     best: Evaluation | None = None
-    stages = Stages.of(progress)
     for i, (label, u0) in enumerate(points):
         part = stages.part(
             PROGRESS_STARTS * i / len(points),

@@ -38,6 +38,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ppsa_designer.web import lib as L
 from ppsa_designer.web.jobs import DEFAULT_WORKERS, ForwardPool, JobManager
+from ppsa_designer.web.worker import refusal_numbers
 
 #: Largest request body [bytes] (CHOICE: a measurement CSV of ~100 000 rows is ~3 MB; 8 MiB leaves room
 #: for it and the form fields, and bounds what one request can make the server hold).
@@ -94,13 +95,10 @@ def infeasible(message: str, binding: str | None, nearest: Any = None, limit: An
     return WebError(409, {"detail": {**body, **extra}})
 
 
-def _number(value: Any) -> float | None:
-    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
-
-
 def infeasible_of(exc: L.InfeasibleError) -> WebError:
     """HTTP 409 for a library refusal (:func:`infeasible`)."""
-    return infeasible(str(exc), exc.constraint, _number(exc.nearest), _number(exc.limit))
+    n = refusal_numbers(exc)
+    return infeasible(str(exc), exc.constraint, n["nearest"], n["limit"])
 
 
 @contextlib.contextmanager

@@ -110,6 +110,16 @@ def zip_folder(folder: Path, prefix: str) -> bytes:
     return buf.getvalue()
 
 
+def refusal_numbers(exc: L.InfeasibleError) -> dict[str, float | None]:
+    """A refusal's ``nearest`` and ``limit`` as numbers for JSON (None where the library gives
+    none or a value that is not one number, such as a sheet size)."""
+
+    def number(v: object) -> float | None:
+        return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
+
+    return {"nearest": number(exc.nearest), "limit": number(exc.limit)}
+
+
 def _error(exc: BaseException) -> dict[str, Any]:
     if isinstance(exc, L.InputError):
         return {
@@ -123,8 +133,7 @@ def _error(exc: BaseException) -> dict[str, Any]:
         return {
             "kind": "infeasible",
             "binding": exc.constraint,
-            "nearest": exc.nearest if isinstance(exc.nearest, (int, float)) else None,
-            "limit": exc.limit if isinstance(exc.limit, (int, float)) else None,
+            **refusal_numbers(exc),
             "message": str(exc),
         }
     return {"kind": "internal", "message": f"{type(exc).__name__}: {exc}"}
@@ -307,6 +316,7 @@ __all__ = [
     "ZIP_DATE",
     "StageSender",
     "forward",
+    "refusal_numbers",
     "run",
     "warm",
     "zip_folder",
