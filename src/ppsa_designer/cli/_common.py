@@ -82,6 +82,7 @@ def terminal_progress(label: str) -> Iterator[ProgressHook | None]:
         task = bar.add_task(label, total=1.0)
 
         def hook(stage: str, fraction: float) -> None:
+            # 70 characters: the stage, the bar, the percentage and the time fit one 120-column line
             bar.update(task, completed=fraction, description=stage if len(stage) <= 70 else stage[:69] + "...")
 
         yield hook

@@ -42,6 +42,7 @@ def _cached_model(design: Design, calibration_json: str, model: str, ambient: fl
     return build_section_model(design, _calibration_of(calibration_json), model, ambient_temperature=ambient)
 
 
+#: (16: a process works with a handful of calibrations, each a key of the caches below)
 @lru_cache(maxsize=16)
 def _calibration_of(calibration_json: str) -> Calibration:
     """A calibration from its JSON text (the caches' key)."""
@@ -308,6 +309,8 @@ def success_radius(
     )
 
 
+#: (256 entries, as the section-model cache: one radius a float, the cache holds what the optimiser's
+#: ~150 evaluations of one design run ask again)
 @lru_cache(maxsize=256)
 def _cached_success_radius(
     design: Design, calibration_json: str, lamp_scale: float, model: str, ambient: float | None
