@@ -309,8 +309,7 @@ def success_radius(
     )
 
 
-#: (256 entries, as the section-model cache: one radius a float, the cache holds what the optimiser's
-#: ~150 evaluations of one design run ask again)
+#: (256 entries, as the section-model cache: more than the ~150 designs one optimiser run evaluates)
 @lru_cache(maxsize=256)
 def _cached_success_radius(
     design: Design, calibration_json: str, lamp_scale: float, model: str, ambient: float | None
