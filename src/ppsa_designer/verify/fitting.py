@@ -499,9 +499,10 @@ def fit_least_squares(
     scale = np.where(np.abs(p0) > 0, np.abs(p0), 1.0)
 
     def resid(p: FloatArray) -> FloatArray:
-        out = np.asarray(model(dict(zip(names, (float(v) for v in p)))), dtype=float).ravel() - y
+        out: FloatArray = np.asarray(model(dict(zip(names, (float(v) for v in p)))), dtype=float).ravel() - y
         if not np.all(np.isfinite(out)):
-            return np.where(np.isfinite(out), out, 1e6 * (np.max(np.abs(y)) + 1.0))
+            fixed: FloatArray = np.where(np.isfinite(out), out, 1e6 * (np.max(np.abs(y)) + 1.0))
+            return fixed
         return out
 
     try:
