@@ -295,7 +295,7 @@ def absorbed_per_area(Q: Any, design: Any, alpha: Any) -> Any:
     """Absorbed heat per face area [W/m^2] for flux Q [W/m^2] and disc absorptance alpha [-]; no checks."""
     from ppsa_designer.physics import optics
 
-    return optics.face_optics(design, alpha).absorbed * optics.irradiance_from_flux(Q)
+    return optics.absorbed_fraction(design, alpha) * optics.irradiance_from_flux(Q)
 
 
 def back_conductance(pouch_temperature: Any, design: Any, ambient_temperature: Any = None) -> Any:
@@ -392,11 +392,15 @@ def steady_temperature(q_abs: Any, Ta: Any, design: Any, backing: Any) -> Any:
     for _ in range(4):
         T = T - (12.0 * (T - Ta) + e_sigma * (T**4 - Ta**4) - q_abs) / (12.0 + 4.0 * e_sigma * T**3)
     T = np.maximum(T, Ta)
+    # each point stops at its own first step under 1e-6 K, so its result does not depend on the
+    # other points of the array (a batch of designs gives each design what it gets alone)
+    active = np.ones(T.shape, dtype=bool)
     for _ in range(40):
         q, dq = heat_losses(T, Ta, design, backing)
         step = (q - q_abs) / dq
-        T = np.maximum(T - step, Ta)
-        if np.all(np.abs(step) < 1e-6):
+        T = np.where(active, np.maximum(T - step, Ta), T)
+        active &= ~(np.abs(step) < 1e-6)
+        if not active.any():
             break
     return T
 

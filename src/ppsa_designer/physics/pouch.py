@@ -279,12 +279,16 @@ def solve_arc_angle(T: Any, p_gauge: Any, F: Any, design: Any, c: Any, fill: Any
     w, l = design.pouch_width_m, design.pouch_length_m
     eta = c["force_efficiency"]
     th0 = c["blocked_force_angle"] * (design.film_thickness_m / REFERENCE_FILM_THICKNESS) ** 3
+    fill_mass = design.novec_volume_per_pouch_m3 * NOVEC7000_LIQUID_DENSITY
     th_cap = _cap_angle(c["contraction_max"])
     p = np.maximum(np.asarray(p_gauge, dtype=float), 0.0)
     F = np.asarray(F, dtype=float)
-    shape = np.broadcast(p, F, T if T is not None else 0.0).shape
+    shape = np.broadcast(p, F, T if T is not None else 0.0, w, l, th0).shape
     p = np.broadcast_to(p, shape).ravel()
     F = np.broadcast_to(F, shape).ravel()
+    # a design's sizes are floats, or columns of many designs (model.design.DesignColumns): flattened
+    # with the points, so that each point meets its own design's sizes
+    w, l, th0, fill_mass = (v if np.ndim(v) == 0 else np.broadcast_to(v, shape).ravel() for v in (w, l, th0, fill_mass))
     with np.errstate(divide="ignore", invalid="ignore"):
         X = np.where(F > 0, p * eta * w * l / np.where(F > 0, F, 1.0), np.inf)
     X = np.where(p > 0, X, 0.0)
@@ -293,11 +297,13 @@ def solve_arc_angle(T: Any, p_gauge: Any, F: Any, design: Any, c: Any, fill: Any
     finite = np.isfinite(X)
     Xf = np.where(finite, X, 0.0)
     th = np.full(p.shape, _HALF_PI)
+    active = np.ones(p.shape, dtype=bool)  # per point, as heat.steady_temperature: independent of the array
     for _ in range(40):  # typically 7 steps to 1e-10 rad
         g = th + th0 - Xf * np.cos(th)
         step = g / (1.0 + Xf * np.sin(th))
-        th = th - step
-        if np.all(np.abs(step) < 1e-10):
+        th = np.where(active, th - step, th)
+        active &= ~(np.abs(step) < 1e-10)
+        if not active.any():
             break
     th = np.where(finite, np.where(Xf > th0, np.clip(th, 0.0, _HALF_PI), 0.0), np.where(p > 0, _HALF_PI, 0.0))
     th = np.minimum(th, th_cap)
@@ -306,19 +312,20 @@ def solve_arc_angle(T: Any, p_gauge: Any, F: Any, design: Any, c: Any, fill: Any
     # Novec fill: where the vapour needed at this angle exceeds the fill, bisect on theta between
     # 0 and this angle for p_gas(theta) - P_atm = p_required(theta).
     T = np.broadcast_to(np.asarray(T, dtype=float), shape).ravel()
-    m = design.novec_volume_per_pouch_m3 * NOVEC7000_LIQUID_DENSITY
+    m = fill_mass
     V = chamber_volume(th, w, l)
     psat_abs = p + ATMOSPHERIC_PRESSURE
     dry = (psat_abs * V * NOVEC7000_MOLAR_MASS / (GAS_CONSTANT * T) > m) & (th > 0)
     if np.any(dry):
         Td, Fd, hi = T[dry], F[dry], th[dry]
         psd = psat_abs[dry]
+        wd, ld, th0d, md = (v if np.ndim(v) == 0 else v[dry] for v in (w, l, th0, m))
         lo = np.zeros_like(hi)
-        mRT = m * GAS_CONSTANT * Td / NOVEC7000_MOLAR_MASS
+        mRT = md * GAS_CONSTANT * Td / NOVEC7000_MOLAR_MASS
         for _ in range(52):  # bisection to 2^-52 of the angle
             mid = 0.5 * (lo + hi)
-            p_av = np.minimum(psd, mRT / np.maximum(chamber_volume(mid, w, l), 1e-300)) - ATMOSPHERIC_PRESSURE
-            p_req = Fd * (mid + th0) / (eta * w * l * np.cos(mid))
+            p_av = np.minimum(psd, mRT / np.maximum(chamber_volume(mid, wd, ld), 1e-300)) - ATMOSPHERIC_PRESSURE
+            p_req = Fd * (mid + th0d) / (eta * wd * ld * np.cos(mid))
             ok = p_av >= p_req
             lo = np.where(ok, mid, lo)
             hi = np.where(ok, hi, mid)
