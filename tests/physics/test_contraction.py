@@ -199,3 +199,31 @@ def test_room_above_boiling_point_inflates_every_pouch_without_light():
 def test_errors_outside_range(call):
     with pytest.raises(InputError):
         call()
+
+
+def test_many_designs_at_once_give_each_design_its_own_curve():
+    # DesignColumns: one call for many designs, each row bit for bit what its design gives alone
+    from ppsa_designer.model.design import DesignColumns
+
+    base = paper_design()
+    designs = [
+        base,
+        base.with_changes(pouch_width_m=0.03, absorber_diameter_m=0.025),
+        base.with_changes(novec_volume_per_pouch_m3=0.05e-6),  # dries out: the fill-limited branch
+        base.with_changes(film_thickness_m=25.4e-6, ambient_temperature_k=300.0),
+    ]
+    q = np.linspace(0.0, 3000.0, 301)
+    rows = contraction.contraction_vs_flux(q, DesignColumns(designs))
+    assert rows.shape == (4, 301)
+    for row, d in zip(rows, designs):
+        assert np.array_equal(row, contraction.contraction_vs_flux(q, d))
+    assert not np.array_equal(rows[0], rows[2])
+
+
+def test_a_point_does_not_depend_on_the_other_points_of_its_array():
+    # the chain's iterations stop per point, so a flux alone gives what it gives among 2001 others
+    d = paper_design()
+    q = np.linspace(0.0, 5000.0, 2001)
+    full = contraction.contraction_vs_flux(q, d)
+    for i in (0, 60, 64, 100, 400, 2000):
+        assert contraction.contraction_vs_flux(q[i], d) == full[i]

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from importlib import resources
 from pathlib import Path
@@ -294,6 +295,38 @@ class Design:
         return design_from_dict(merged)
 
 
+class DesignColumns:
+    """Many designs as one object whose fields are numpy columns of shape (n, 1), one row per design.
+
+    The physics chain's functions take a Design or, in its place, a DesignColumns: every field
+    broadcasts against a row of fluxes or temperatures, so one call evaluates the chain for every
+    design at once, and each row is what its design gives alone, bit for bit (the iterations of
+    the chain stop per point: heat.steady_temperature, pouch.solve_arc_angle). The derived sizes
+    (the PPSA load and what it needs) are Design's own properties, applied to the columns.
+    """
+
+    def __init__(self, designs: Sequence[Design]) -> None:
+        import numpy as np
+
+        if not designs:
+            raise ValueError("DesignColumns needs at least one design")
+        self.designs = tuple(designs)
+        for spec in FIELDS:
+            col = np.array([getattr(d, spec.name) for d in self.designs], dtype=float).reshape(-1, 1)
+            setattr(self, spec.name, col)
+
+    def __len__(self) -> int:
+        return len(self.designs)
+
+    def __getattr__(self, name: str) -> Any:  # the fields, set in __init__ (for the type checker)
+        raise AttributeError(name)
+
+    # Design's own properties on the columns (vars(): the property objects themselves)
+    spine_area_m2 = property(vars(Design)["spine_area_m2"].fget)
+    backbone_force_n = property(vars(Design)["backbone_force_n"].fget)
+    ppsa_load_n = property(vars(Design)["ppsa_load_n"].fget)
+
+
 def _check_number(name: str, value: Any, where: str | None) -> float | int:
     spec = _SPEC[name]
     if spec.kind is int:
@@ -425,4 +458,13 @@ def load_design(spec: str | Path | None) -> Design:
     return design_from_dict(data, where=str(spec))
 
 
-__all__ = ["Design", "FIELDS", "FieldSpec", "SCHEMA", "design_from_dict", "load_design", "paper_design"]
+__all__ = [
+    "Design",
+    "DesignColumns",
+    "FIELDS",
+    "FieldSpec",
+    "SCHEMA",
+    "design_from_dict",
+    "load_design",
+    "paper_design",
+]

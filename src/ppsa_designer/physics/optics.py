@@ -175,6 +175,16 @@ def disc_area_fraction(design: Any) -> float:
     return min(1.0, float(share))
 
 
+def absorbed_fraction(design: Any, absorber_absorptance: float, source: str = "lamp") -> Any:
+    """:func:`face_optics`'s absorbed fraction [-]: a float for a Design, and for designs given as
+    columns (model.design.DesignColumns) an array of their shape, each row its design's value."""
+    designs = getattr(design, "designs", None)
+    if designs is None:
+        return face_optics(design, absorber_absorptance, source).absorbed
+    out = np.array([face_optics(d, absorber_absorptance, source).absorbed for d in designs], dtype=float)
+    return out.reshape(np.shape(design.pouch_width_m))
+
+
 def _stack_spectral(thickness: float, alpha_d: float, f_d: float) -> tuple[Any, Any, Any, Any]:
     T1, R1, A1 = film_spectral(thickness)
     rho = 1.0 - alpha_d
@@ -316,6 +326,7 @@ __all__ = [
     "PLATE_AMBIENT",
     "PLATE_EMISSIVITY",
     "FaceOptics",
+    "absorbed_fraction",
     "disc_area_fraction",
     "face_emissivity",
     "face_optics",
