@@ -49,3 +49,43 @@ def test_curvature_cli_reports_both(capsys):
     assert main(["curvature", "--distance", "0.3", "--json"]) == 0
     r = json.loads(capsys.readouterr().out)
     assert r["curvature_paper_circle_per_m"] > r["curvature_per_m"] > 5.0
+
+
+def _sampled_designs(n, seed):
+    from ppsa_designer.model.design import design_from_dict
+    from ppsa_designer.solver.explore import sample_designs
+    from ppsa_designer.solver.optimise import load_problem
+
+    out = [paper_design()]
+    for d in sample_designs(load_problem(None), n, seed):
+        try:
+            design_from_dict(d.to_dict())
+        except Exception:
+            continue
+        out.append(d)
+    return out
+
+
+def test_curve_summaries_equal_the_full_tables():
+    # the Monte Carlo's shortcut (141 physics points per design) gives the table's numbers exactly
+    from ppsa_designer.model.section import build_section_model, curve_summaries
+
+    designs = _sampled_designs(40, 11)
+    assert len(designs) > 20
+    for s, d in zip(curve_summaries(designs), designs):
+        sm = build_section_model(d)
+        assert s.plateau_contraction == sm.saturation_contraction
+        assert s.half_max_flux == sm.half_max_flux
+        assert s.saturation_curvature == sm.saturation_curvature
+
+
+def test_curve_summaries_of_the_paper_model_and_a_fitted_curve():
+    from ppsa_designer.model.calibration import IDENTITY
+    from ppsa_designer.model.section import build_section_model, curve_summaries
+
+    d = paper_design()
+    (s,) = curve_summaries([d], IDENTITY, "paper")
+    sm = build_section_model(d, IDENTITY, "paper")
+    assert (s.plateau_contraction, s.half_max_flux) == (sm.saturation_contraction, sm.half_max_flux)
+    # the paper's sigmoid: half its plateau at its midpoint 161.737 W/m^2, to the grid's linear interpolation
+    assert s.half_max_flux == pytest.approx(161.737, abs=0.05)

@@ -19,6 +19,7 @@ interpolated by the simulator (np.interp), so a simulation never calls the physi
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,7 +27,7 @@ import numpy as np
 from ppsa_designer.constants import PAPER_CONTRACTION_VS_FLUX
 from ppsa_designer.errors import InputError
 from ppsa_designer.model.calibration import IDENTITY, Calibration
-from ppsa_designer.model.design import Design
+from ppsa_designer.model.design import Design, DesignColumns
 from ppsa_designer.physics.contraction import contraction_vs_flux
 from ppsa_designer.physics.pose import half_bend, ppsa_spacing
 from ppsa_designer.physics.pouch import bulge_half_thickness
@@ -78,7 +79,8 @@ class UniformTable:
         """y(x), clamped to the end values outside the grid (a 0-d array for a scalar x)."""
         u = np.clip((np.asarray(x, dtype=float) - self.x0) * self.inv_h, 0.0, self.x_last)
         i = u.astype(np.intp)
-        return self.y[i] + (u - i) * self.dy[i]
+        out: FloatArray = self.y[i] + (u - i) * self.dy[i]
+        return out
 
     def both(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """(y(x), y2(x)) with one index computation (a table built with a second column y2)."""
@@ -88,13 +90,16 @@ class UniformTable:
         u = np.clip((np.asarray(x, dtype=float) - self.x0) * self.inv_h, 0.0, self.x_last)
         i = u.astype(np.intp)
         f = u - i
-        return self.y[i] + f * self.dy[i], y2[i] + f * dy2[i]
+        a: FloatArray = self.y[i] + f * self.dy[i]
+        b: FloatArray = y2[i] + f * dy2[i]
+        return a, b
 
 
 def sigmoid(x: ArrayLike, c1: float, c2: float, c3: float) -> FloatArray:
     """The paper's sigmoid c1 / (1 + exp(-c2 (x - c3))) [same unit as c1]."""
     z = np.clip(-c2 * (np.asarray(x, dtype=float) - c3), -700.0, 700.0)
-    return c1 / (1.0 + np.exp(z))
+    out: FloatArray = c1 / (1.0 + np.exp(z))
+    return out
 
 
 def paper_contraction_vs_flux(flux: ArrayLike) -> FloatArray:
@@ -130,23 +135,15 @@ class SectionModel:
 
     def spacing(self, gamma_lit: ArrayLike, gamma_shaded: ArrayLike) -> FloatArray:
         """Spacing d [m] between the PPSA lines for the two sides' contractions."""
-        if self.constant_spacing is not None:
-            return np.full(np.broadcast(np.asarray(gamma_lit), np.asarray(gamma_shaded)).shape, self.constant_spacing)
-        d: FloatArray = ppsa_spacing(self.spine_diameter, self.bulge(gamma_lit), self.bulge(gamma_shaded))
-        return d
+        return _spacing(self.constant_spacing, self.spine_diameter, self.bulge, gamma_lit, gamma_shaded)
 
     def bend_rate(self, gamma_left: ArrayLike, gamma_right: ArrayLike) -> FloatArray:
         """Bend per grown length inside a pouch [rad/m], positive toward the left side."""
-        d = self.spacing(gamma_left, gamma_right)
-        l0 = self.pouch_length
-        rate: FloatArray = self.curvature_gain * 2.0 * half_bend(gamma_left, gamma_right, l0, d) / l0
-        return rate
+        return _bend_rate(self, gamma_left, gamma_right)
 
     def curvature(self, gamma_lit: ArrayLike, gamma_shaded: ArrayLike) -> FloatArray:
         """Centreline curvature [1/m] of a section with these contractions (paper's curvature test)."""
-        g1: FloatArray = np.asarray(gamma_lit, dtype=float)
-        g2: FloatArray = np.asarray(gamma_shaded, dtype=float)
-        return self.bend_rate(g1, g2) / (1.0 - 0.5 * (g1 + g2))
+        return _curvature(self, gamma_lit, gamma_shaded)
 
     def curvature_paper_circle(self, gamma_lit: ArrayLike, gamma_shaded: ArrayLike) -> FloatArray:
         """Curvature [1/m] of the circle through the lit-side PPSA centres (the paper's measurement).
@@ -177,9 +174,124 @@ class SectionModel:
         return float(self.gamma_grid.max())
 
     @property
+    def half_max_flux(self) -> float:
+        """Flux [W/m^2] at half the plateau contraction (:func:`half_max_flux` on the table)."""
+        return half_max_flux(self.flux_grid, self.gamma_grid, 0.5 * self.saturation_contraction)
+
+    @property
     def saturation_curvature(self) -> float:
         """Curvature [1/m] with the lit side at its largest contraction and the shaded side flat."""
         return float(self.curvature(self.saturation_contraction, 0.0))
+
+
+def _spacing(
+    constant: float | None, spine_diameter: float, bulge: UniformTable, gamma_lit: ArrayLike, gamma_shaded: ArrayLike
+) -> FloatArray:
+    if constant is not None:
+        return np.full(np.broadcast(np.asarray(gamma_lit), np.asarray(gamma_shaded)).shape, constant)
+    d: FloatArray = ppsa_spacing(spine_diameter, bulge(gamma_lit), bulge(gamma_shaded))
+    return d
+
+
+def _bend_rate(m: SectionModel | _BendOnly, gamma_left: ArrayLike, gamma_right: ArrayLike) -> FloatArray:
+    d = _spacing(m.constant_spacing, m.spine_diameter, m.bulge, gamma_left, gamma_right)
+    l0 = m.pouch_length
+    rate: FloatArray = m.curvature_gain * 2.0 * half_bend(gamma_left, gamma_right, l0, d) / l0
+    return rate
+
+
+def _curvature(m: SectionModel | _BendOnly, gamma_lit: ArrayLike, gamma_shaded: ArrayLike) -> FloatArray:
+    g1: FloatArray = np.asarray(gamma_lit, dtype=float)
+    g2: FloatArray = np.asarray(gamma_shaded, dtype=float)
+    return _bend_rate(m, g1, g2) / (1.0 - 0.5 * (g1 + g2))
+
+
+@dataclass(frozen=True)
+class _BendOnly:
+    """The bend geometry of a design without its contraction table (for :func:`curve_summaries`)."""
+
+    constant_spacing: float | None
+    spine_diameter: float
+    pouch_length: float
+    curvature_gain: float
+    bulge: UniformTable
+
+
+def half_max_flux(flux: FloatArray, gamma: FloatArray, half: float) -> float:
+    """Flux [W/m^2] at which a tabulated contraction curve first reaches ``half`` [-]: linear
+    between the grid points on either side of the first point at or above it; 0 if the first is."""
+    i = int(np.argmax(gamma >= half))
+    if i == 0:
+        return 0.0
+    x0, x1, g0, g1 = flux[i - 1], flux[i], gamma[i - 1], gamma[i]
+    return float(x0 + (half - g0) * (x1 - x0) / (g1 - g0))
+
+
+@dataclass(frozen=True)
+class CurveSummary:
+    """What the tolerance Monte Carlo needs of a design's contraction curve (solver/robustness.py)."""
+
+    plateau_contraction: float  # largest contraction on FLUX_GRID [-] (SectionModel.saturation_contraction)
+    half_max_flux: float  # flux at half of it [W/m^2] (SectionModel.half_max_flux)
+    saturation_curvature: float  # [1/m] (SectionModel.saturation_curvature)
+
+
+#: :func:`curve_summaries` evaluates every SUMMARY_STRIDE-th point of FLUX_GRID (126 of 2001, the
+#: last included), then the 15 grid points of the cell where half the plateau is first reached:
+#: 141 physics evaluations per design instead of 2001 (16 balances the two passes: sqrt(2000) ~ 45
+#: would cost about the same, 16 keeps the first pass's cell inside the curve's rise).
+SUMMARY_STRIDE = 16
+
+
+def curve_summaries(
+    designs: Sequence[Design], calibration: Calibration = IDENTITY, model: str = "physics"
+) -> list[CurveSummary]:
+    """Plateau contraction, half-max flux and saturation curvature of each design's section model,
+    without tabulating its whole curve: the physics chain for all designs at once on every
+    :data:`SUMMARY_STRIDE`-th flux of the grid, then on the grid points of the cell where each
+    curve first reaches half its plateau. The same numbers as ``build_section_model``'s table
+    (SectionModel.saturation_contraction, half_max_flux, saturation_curvature) wherever the
+    curve does not fall with flux, which the chain's never does (flux -> temperature -> pressure
+    -> contraction, each step rising; tests/model/test_section_curvature.py compares them on
+    sampled designs). The paper model and a fitted contraction curve take the table itself.
+    """
+    if model not in MODELS:
+        raise InputError("model", model, "must be one of " + ", ".join(MODELS))
+    if model != "physics" or calibration.contraction_fit is not None or not designs:
+        out = []
+        for d in designs:
+            sm = build_section_model(d, calibration, model)
+            out.append(CurveSummary(sm.saturation_contraction, sm.half_max_flux, sm.saturation_curvature))
+        return out
+    cols = DesignColumns(designs)
+    corr = dict(calibration.pouch_correction) or None
+    top = GAMMA_GRID[-1]
+    idx = np.arange(0, len(FLUX_GRID), SUMMARY_STRIDE)
+    coarse = np.clip(contraction_vs_flux(FLUX_GRID[idx], cols, correction=corr), 0.0, top)
+    plateau = coarse.max(axis=1)
+    half = 0.5 * plateau
+    first = np.argmax(coarse >= half[:, None], axis=1)  # coarse index of the first point at or above half
+    # the grid points of the cell before it (for a curve reached at the first point: none needed)
+    cell = np.maximum(first - 1, 0)[:, None] * SUMMARY_STRIDE + np.arange(1, SUMMARY_STRIDE)[None, :]
+    fine = np.clip(contraction_vs_flux(FLUX_GRID[cell], cols, correction=corr), 0.0, top)
+    out = []
+    for j, d in enumerate(designs):
+        flux = np.concatenate((FLUX_GRID[idx], FLUX_GRID[cell[j]]))
+        gamma = np.concatenate((coarse[j], fine[j]))
+        order = np.argsort(flux, kind="stable")
+        g_max = float(max(plateau[j], fine[j].max()))
+        h = 0.5 * g_max
+        bend = _BendOnly(
+            None,
+            d.spine_diameter_m,
+            d.pouch_length_m,
+            calibration.curvature_gain,
+            UniformTable(GAMMA_GRID, bulge_half_thickness(GAMMA_GRID, d.pouch_length_m)),
+        )
+        out.append(
+            CurveSummary(g_max, half_max_flux(flux[order], gamma[order], h), float(_curvature(bend, g_max, 0.0)))
+        )
+    return out
 
 
 def build_section_model(
@@ -243,6 +355,8 @@ def build_section_model(
 
 
 __all__ = [
+    "SUMMARY_STRIDE",
+    "CurveSummary",
     "FLUX_GRID",
     "FLUX_STEP",
     "GAMMA_GRID",
@@ -250,6 +364,8 @@ __all__ = [
     "SectionModel",
     "UniformTable",
     "build_section_model",
+    "curve_summaries",
+    "half_max_flux",
     "paper_contraction_vs_flux",
     "sigmoid",
 ]

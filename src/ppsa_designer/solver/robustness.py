@@ -21,6 +21,8 @@ radius), the probability at nearby offsets, and the offset reached with 90 % pro
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -28,9 +30,9 @@ import numpy as np
 from ppsa_designer.io.progress import ProgressHook, Stages
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import Design
+from ppsa_designer.model.section import CurveSummary, curve_summaries
 
 if TYPE_CHECKING:
-    from ppsa_designer.model.section import SectionModel
     from ppsa_designer.solver.optimise import Goal
 
 #: 1-sigma tolerances (all CHOICE, each with its reason):
@@ -51,15 +53,60 @@ DEFAULT_SAMPLES = 2000
 OFFSET_FRACTIONS = (0.8, 0.9, 1.0, 1.1)
 
 
-def _half_max_flux(sm: SectionModel) -> float:
-    """Flux [W/m^2] at half the plateau contraction of a tabulated curve."""
-    g = sm.gamma_grid
-    half = 0.5 * g.max()
-    i = int(np.argmax(g >= half))
-    if i == 0:
-        return 0.0
-    x0, x1, g0, g1 = sm.flux_grid[i - 1], sm.flux_grid[i], g[i - 1], g[i]
-    return float(x0 + (half - g0) * (x1 - x0) / (g1 - g0))
+#: Room temperatures and Novec fills at which the curve's sensitivities are tabulated: +-4 sigma in 9 steps.
+SENSITIVITY_SIGMAS = np.linspace(-4, 4, 9)
+#: Pitch change of the central difference for the seal-position sensitivity [m] (2 mm: twice the 1 mm
+#: tolerance, far above the physics chain's 1e-10 noise and within its linear range).
+PITCH_STEP = 0.002
+
+
+def _variants(design: Design) -> list[Design]:
+    """The designs whose curves give the sensitivities: 9 room temperatures, 9 fills, pitch +- 2 mm."""
+    # (dataclasses.replace for the pitch: a misplaced seal moves the pitch, not the disc, so a disc
+    # that fills its chamber must not make the shorter pitch an invalid design)
+    from dataclasses import replace
+
+    tol = TOLERANCES
+    ta0, v0 = design.ambient_temperature_k, design.novec_volume_per_pouch_m3
+    ta_grid = ta0 + tol["ambient_k"] * SENSITIVITY_SIGMAS
+    v_grid = v0 * np.clip(1 + tol["novec_fill_rel"] * SENSITIVITY_SIGMAS, 0.05, None)
+    return (
+        [design.with_changes(ambient_temperature_k=float(t)) for t in ta_grid]
+        + [design.with_changes(novec_volume_per_pouch_m3=float(v)) for v in v_grid]
+        + [replace(design, pouch_length_m=design.pouch_length_m + d) for d in (PITCH_STEP, -PITCH_STEP)]
+    )
+
+
+#: Variant curves of the designs seen last, by (design, calibration JSON, model); 64 entries: the
+#: designs one optimiser run sends through the Monte Carlo, and one chunk of explore.
+_SENSITIVITY_CACHE: OrderedDict[tuple[Design, str, str], tuple[CurveSummary, ...]] = OrderedDict()
+SENSITIVITY_CACHE_SIZE = 64
+
+
+def sensitivities(designs: Sequence[Design], calibration: Calibration, model: str) -> list[tuple[CurveSummary, ...]]:
+    """Each design's 20 variant curves (:func:`_variants`: 9 rooms, 9 fills, 2 pitches), computed in
+    one physics run for every design not seen lately (model.section.curve_summaries)."""
+    cal = calibration.to_json()
+    found: dict[Design, tuple[CurveSummary, ...]] = {}
+    todo = []
+    for d in dict.fromkeys(designs):
+        hit = _SENSITIVITY_CACHE.get((d, cal, model))
+        if hit is None:
+            todo.append(d)
+        else:
+            found[d] = hit
+            _SENSITIVITY_CACHE.move_to_end((d, cal, model))
+    if todo:
+        per = [_variants(d) for d in todo]
+        flat = curve_summaries([v for vs in per for v in vs], calibration, model)
+        k = 0
+        for d, vs in zip(todo, per):
+            found[d] = tuple(flat[k : k + len(vs)])
+            k += len(vs)
+            _SENSITIVITY_CACHE[(d, cal, model)] = found[d]
+        while len(_SENSITIVITY_CACHE) > SENSITIVITY_CACHE_SIZE:
+            _SENSITIVITY_CACHE.popitem(last=False)
+    return [found[d] for d in designs]
 
 
 def perturbations(
@@ -69,32 +116,19 @@ def perturbations(
 
     tol = TOLERANCES
     base = section_model(design, calibration, model)
-    q50, ksat = _half_max_flux(base), base.saturation_curvature
-    # room temperature: tabulate the half-max flux over +-4 sigma
+    q50, ksat = base.half_max_flux, base.saturation_curvature
+    var = sensitivities([design], calibration, model)[0]
     ta0 = design.ambient_temperature_k
-    ta_grid = ta0 + tol["ambient_k"] * np.linspace(-4, 4, 9)
-    q50_ta = np.array(
-        [
-            _half_max_flux(section_model(design.with_changes(ambient_temperature_k=float(t)), calibration, model))
-            for t in ta_grid
-        ]
-    )
-    # Novec fill: saturation curvature and half-max flux over +-4 sigma (bounded to the valid range)
+    ta_grid = ta0 + tol["ambient_k"] * SENSITIVITY_SIGMAS
+    q50_ta = np.array([c.half_max_flux for c in var[:9]])
     v0 = design.novec_volume_per_pouch_m3
-    v_grid = v0 * np.clip(1 + tol["novec_fill_rel"] * np.linspace(-4, 4, 9), 0.05, None)
-    sm_v = [section_model(design.with_changes(novec_volume_per_pouch_m3=float(v)), calibration, model) for v in v_grid]
-    k_v = np.array([m.saturation_curvature for m in sm_v])
-    q50_v = np.array([_half_max_flux(m) for m in sm_v])
-    # pitch: first-order sensitivities by central differences of 2 mm
-    dl = 0.002
-    # (dataclasses.replace: a misplaced seal moves the pitch, not the disc, so a disc that fills its
-    # chamber must not make the shorter pitch an invalid design)
-    from dataclasses import replace
-
-    sm_p = section_model(replace(design, pouch_length_m=design.pouch_length_m + dl), calibration, model)
-    sm_m = section_model(replace(design, pouch_length_m=design.pouch_length_m - dl), calibration, model)
-    dk_dl = (sm_p.saturation_curvature - sm_m.saturation_curvature) / (2 * dl)
-    dq_dl = (_half_max_flux(sm_p) - _half_max_flux(sm_m)) / (2 * dl)
+    v_grid = v0 * np.clip(1 + tol["novec_fill_rel"] * SENSITIVITY_SIGMAS, 0.05, None)
+    k_v = np.array([c.saturation_curvature for c in var[9:18]])
+    q50_v = np.array([c.half_max_flux for c in var[9:18]])
+    plus, minus = var[18], var[19]
+    dl = PITCH_STEP
+    dk_dl = (plus.saturation_curvature - minus.saturation_curvature) / (2 * dl)
+    dq_dl = (plus.half_max_flux - minus.half_max_flux) / (2 * dl)
 
     lamp = np.clip(1 + tol["lamp_scale_rel"] * rng.standard_normal(samples), 0.05, None)
     ta = ta0 + tol["ambient_k"] * rng.standard_normal(samples)
@@ -199,4 +233,14 @@ def robustness(
     }
 
 
-__all__ = ["DEFAULT_SAMPLES", "OFFSET_FRACTIONS", "SEED", "TOLERANCES", "robustness"]
+__all__ = [
+    "DEFAULT_SAMPLES",
+    "OFFSET_FRACTIONS",
+    "PITCH_STEP",
+    "SEED",
+    "SENSITIVITY_CACHE_SIZE",
+    "SENSITIVITY_SIGMAS",
+    "TOLERANCES",
+    "robustness",
+    "sensitivities",
+]
