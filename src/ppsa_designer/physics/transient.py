@@ -38,6 +38,11 @@ from ppsa_designer.physics.vapour import contraction_at_temperature, vapour_mass
 
 __all__ = ["pouch_heat_capacity", "pouch_temperature_rate", "response_time"]
 
+#: The end temperature's search (response_time): SEARCH_ROUNDS rounds of SEARCH_WAYS cells narrow the
+#: bracket [room, steady] to 64^-8 = 2^-48 of its width, the resolution of the 48 bisections it replaces.
+SEARCH_WAYS = 64
+SEARCH_ROUNDS = 8
+
 
 def pouch_heat_capacity(design: Any) -> Any:
     """Lumped sensible heat capacity of one pouch [J/K].
@@ -170,13 +175,19 @@ def response_time(
     T_ss = steady_temperature(q_abs, Ta, design, backing)
     g_ss = contraction_at_temperature(T_ss, design, F, correction)
     g_target = frac * g_ss
-    # temperature at which the contraction first reaches the target (contraction rises with T)
+    # temperature at which the contraction first reaches the target (contraction rises with T):
+    # each round tries SEARCH_WAYS - 1 temperatures across the bracket at once and keeps the cell
+    # where the target is crossed, so 8 rounds of 64 narrow it to 2^-48 of the range (as 48
+    # bisections would, in a sixth of the calls)
     lo, hi = Ta.copy(), T_ss.copy()
-    for _ in range(48):  # bisection to 2^-48 of the range
-        mid = 0.5 * (lo + hi)
-        below = contraction_at_temperature(mid, design, F, correction) < g_target
-        lo = np.where(below, mid, lo)
-        hi = np.where(below, hi, mid)
+    frac_j = np.arange(1, SEARCH_WAYS)[:, None] / SEARCH_WAYS
+    for _ in range(SEARCH_ROUNDS):
+        t = lo[None, :] + (hi - lo)[None, :] * frac_j
+        below = contraction_at_temperature(t, design, F, correction) < g_target[None, :]
+        j = np.sum(below, axis=0)  # tries below the target (they come first: contraction rises with T)
+        new_lo = np.where(j > 0, t[np.maximum(j - 1, 0), np.arange(t.shape[1])], lo)
+        hi = np.where(j < SEARCH_WAYS - 1, t[np.minimum(j, SEARCH_WAYS - 2), np.arange(t.shape[1])], hi)
+        lo = new_lo
     T_end = hi
     # midpoint quadrature on [Ta, T_end]
     s = (np.arange(steps) + 0.5) / steps
