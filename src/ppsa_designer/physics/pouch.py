@@ -320,18 +320,59 @@ def solve_arc_angle(T: Any, p_gauge: Any, F: Any, design: Any, c: Any, fill: Any
         Td, Fd, hi = T[dry], F[dry], th[dry]
         psd = psat_abs[dry]
         wd, ld, th0d, md = (v if np.ndim(v) == 0 else v[dry] for v in (w, l, th0, m))
-        lo = np.zeros_like(hi)
         mRT = md * GAS_CONSTANT * Td / NOVEC7000_MOLAR_MASS
-        for _ in range(52):  # bisection to 2^-52 of the angle
-            mid = 0.5 * (lo + hi)
-            p_av = np.minimum(psd, mRT / np.maximum(chamber_volume(mid, wd, ld), 1e-300)) - ATMOSPHERIC_PRESSURE
-            p_req = Fd * (mid + th0d) / (eta * wd * ld * np.cos(mid))
-            ok = p_av >= p_req
-            lo = np.where(ok, mid, lo)
-            hi = np.where(ok, hi, mid)
+
+        def excess(a: Any) -> Any:  # pressure the vapour gives minus what the load needs [Pa]
+            p_av = np.minimum(psd, mRT / np.maximum(chamber_volume(a, wd, ld), 1e-300)) - ATMOSPHERIC_PRESSURE
+            return p_av - Fd * (a + th0d) / (eta * wd * ld * np.cos(a))
+
         th = th.copy()
-        th[dry] = lo
+        th[dry] = _falling_root(excess, hi)
     return th.reshape(shape)
+
+
+#: The fill-limited angle is found to DRY_ANGLE_RESOLUTION of its bracket [0, theta without the
+#: fill limit] (2^-50: as fine as a float's 52-bit mantissa allows for such a bracket, with room
+#: for the last rounding), in at most DRY_ANGLE_STEPS steps of the Illinois method.
+DRY_ANGLE_RESOLUTION = 2.0**-50
+DRY_ANGLE_STEPS = 80
+
+
+def _falling_root(f: Any, hi: Any) -> Any:
+    """The largest angle in [0, hi] at which the falling function f is still >= 0 (vectorised).
+
+    f(0) > 0 (the load's onset is below the pressure); where f(hi) >= 0 the answer is hi. The
+    Illinois variant of regula falsi (Dowell and Jarratt, BIT 11 (1971) 168): the bracket's end
+    kept twice in a row has its value halved, which makes the method superlinear; each point stops
+    once its bracket is DRY_ANGLE_RESOLUTION x hi wide, and the end where f >= 0 is returned (about
+    10 steps against the 52 of a bisection to the same width).
+    """
+    a = np.zeros_like(hi)
+    b = hi.copy()
+    fa = f(a)
+    fb = f(b)
+    kept = np.zeros(hi.shape, dtype=np.int8)  # +1: a was replaced last, -1: b was
+    active = fb < 0
+    a = np.where(active, a, b)  # f(hi) >= 0: the answer is hi
+    tol = DRY_ANGLE_RESOLUTION * hi
+    for _ in range(DRY_ANGLE_STEPS):
+        active &= (b - a) > tol
+        if not active.any():
+            break
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = b - fb * (b - a) / (fb - fa)
+        mid = 0.5 * (a + b)
+        c = np.where(np.isfinite(c) & (c > a) & (c < b), c, mid)
+        fc = f(c)
+        pos = fc >= 0
+        new_fa = np.where(pos, fc, np.where(kept == -1, 0.5 * fa, fa))
+        new_fb = np.where(pos, np.where(kept == 1, 0.5 * fb, fb), fc)
+        a = np.where(active & pos, c, a)
+        b = np.where(active & ~pos, c, b)
+        fa = np.where(active, new_fa, fa)
+        fb = np.where(active, new_fb, fb)
+        kept = np.where(active, np.where(pos, 1, -1), kept).astype(np.int8)
+    return a
 
 
 @lru_cache(maxsize=64)
