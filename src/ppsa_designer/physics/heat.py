@@ -140,7 +140,11 @@ def nu_vertical_plate_laminar(Pr: Any, Gr: Any) -> Any:
 def nu_vertical_plate(Pr: Any, Gr: Any) -> Any:
     """Nusselt number of an isothermal vertical plate [-]: Eq. 9.27 for Ra <= 1e9, Eq. 9.26 above."""
     Ra = np.asarray(Gr, dtype=float) * np.asarray(Pr, dtype=float)
-    return np.where(Ra <= LAMINAR_RAYLEIGH, nu_vertical_plate_laminar(Pr, Gr), nu_vertical_plate_churchill(Pr, Gr))
+    lam = nu_vertical_plate_laminar(Pr, Gr)
+    above = Ra > LAMINAR_RAYLEIGH
+    if not above.any():  # a pouch's or a plate's Ra is 1e3-1e6: Eq. 9.26 only where it applies
+        return lam
+    return np.where(above, nu_vertical_plate_churchill(Pr, Gr), lam)
 
 
 def nu_enclosure_thess(Pr: Any, Gr: Any) -> Any:
@@ -152,7 +156,10 @@ def nu_enclosure_thess(Pr: Any, Gr: Any) -> Any:
     """
     Pr = np.asarray(Pr, dtype=float)
     Ra = np.asarray(Gr, dtype=float) * Pr
-    nu = np.where(Ra < 1e7, 0.42 * Pr**0.012 * Ra**0.25, 0.049 * Ra**0.33)
+    nu = 0.42 * Pr**0.012 * Ra**0.25
+    high = Ra >= 1e7
+    if high.any():  # the spine's gap has Ra ~1e5: the upper branch only where it applies
+        nu = np.where(high, 0.049 * Ra**0.33, nu)
     return np.maximum(nu, 1.0)
 
 
