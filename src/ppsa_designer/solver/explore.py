@@ -160,10 +160,48 @@ def evaluate_design(
     model: str = "physics",
 ) -> dict[str, Any]:
     """One row of the table (module docstring)."""
+    row = _figures(design, lamp_scale, calibration, model)
+    if row["feasible"]:  # the Monte Carlo (20 variant curves, REACH_SAMPLES robots) only for designs that can be built
+        _set_reach(row, _reach([design], [index], seed, offset, lamp_scale, calibration, model)[0])
+    return row
+
+
+def _set_reach(row: dict[str, Any], result: float | Exception) -> None:
+    if isinstance(result, Exception):  # the model rejects a variant of the design
+        row["feasible"] = False
+        row["binding"] = f"model: {type(result).__name__}"
+    else:
+        row["reach_probability"] = result
+
+
+def evaluate_chunk(
+    designs: list[Design],
+    start: int,
+    seed: int,
+    offset: float,
+    lamp_scale: float = 1.0,
+    calibration: Calibration = IDENTITY,
+    model: str = "physics",
+) -> list[dict[str, Any]]:
+    """The rows of ``designs`` (sample indices ``start``, ``start + 1``, ...): the rows of
+    :func:`evaluate_design`, with the Monte Carlo of every feasible design of the chunk run
+    together (their variant curves in one physics call, their robots in one engine run)."""
+    rows = [_figures(d, lamp_scale, calibration, model) for d in designs]
+    feas = [i for i, r in enumerate(rows) if r["feasible"]]
+    if feas:
+        probs = _reach(
+            [designs[i] for i in feas], [start + i for i in feas], seed, offset, lamp_scale, calibration, model
+        )
+        for i, p in zip(feas, probs):
+            _set_reach(rows[i], p)
+    return rows
+
+
+def _figures(design: Design, lamp_scale: float, calibration: Calibration, model: str) -> dict[str, Any]:
+    """A row without its reach probability: the design's keys, its figures, its constraints."""
     from ppsa_designer.model.design import design_from_dict
     from ppsa_designer.sim import predict
     from ppsa_designer.sim.hittest import ROBOT_LENGTH
-    from ppsa_designer.solver import reach
     from ppsa_designer.solver.constraints import design_constraints
 
     row: dict[str, Any] = {k: v for k, v in design.to_dict().items() if k in COLUMNS}
@@ -202,16 +240,46 @@ def evaluate_design(
         bad = [c.name for c in sorted(cons, key=lambda c: c.margin) if not c.ok]
         row["feasible"] = not bad
         row["binding"] = ";".join(bad)
-        if not row["feasible"]:  # the Monte Carlo (20 section models) only for designs that can be built
-            return row
-        pert = reach.perturbations(design, calibration, model, REACH_SAMPLES, seed * 1_000_003 + index)
-        row["reach_probability"] = float(
-            reach.hit_test_reached(design, offset, pert, calibration, model, lamp_scale).mean()
-        )
-    except (InputError, ValueError, ZeroDivisionError, FloatingPointError) as exc:  # a design the model rejects
+    except MODEL_ERRORS as exc:  # a design the model rejects
         row["feasible"] = False
         row["binding"] = row["binding"] or f"model: {type(exc).__name__}"
     return row
+
+
+#: What the model raises for a design it cannot evaluate (such a row is infeasible, "model: ...").
+MODEL_ERRORS = (InputError, ValueError, ZeroDivisionError, FloatingPointError)
+
+
+def _reach(
+    designs: list[Design],
+    indices: list[int],
+    seed: int,
+    offset: float,
+    lamp_scale: float,
+    calibration: Calibration,
+    model: str,
+) -> list[float | Exception]:
+    """Reach probability at ``offset`` of each (feasible) design, REACH_SAMPLES robots seeded by its
+    index, or the error the model raised for it."""
+    from ppsa_designer.solver import reach
+    from ppsa_designer.solver.robustness import sensitivities, variants
+
+    ok = []
+    for d in designs:
+        try:
+            variants(d)
+        except MODEL_ERRORS:
+            continue  # its own perturbations below raise again, and its row says so
+        ok.append(d)
+    sensitivities(ok, calibration, model)  # every design's variant curves in one physics call
+    out: list[float | Exception] = []
+    for d, i in zip(designs, indices):
+        try:
+            pert = reach.perturbations(d, calibration, model, REACH_SAMPLES, seed * 1_000_003 + i)
+            out.append(float(reach.hit_test_reached(d, offset, pert, calibration, model, lamp_scale).mean()))
+        except MODEL_ERRORS as exc:
+            out.append(exc)
+    return out
 
 
 #: one chunk of run_samples: (designs, index of the first, seed, offset [m], lamp scale, calibration JSON, model)
@@ -225,7 +293,7 @@ def _chunk_task(args: _ChunkArgs) -> list[dict[str, Any]]:
     from ppsa_designer.model.calibration import calibration_from_dict
 
     cal = calibration_from_dict(json.loads(cal_json))
-    return [evaluate_design(d, start + i, seed, offset, lamp_scale, cal, model) for i, d in enumerate(designs)]
+    return evaluate_chunk(designs, start, seed, offset, lamp_scale, cal, model)
 
 
 def run_samples(
@@ -470,6 +538,7 @@ __all__ = [
     "LABELS",
     "MAX_SAMPLES",
     "REACH_SAMPLES",
+    "evaluate_chunk",
     "evaluate_design",
     "explore",
     "pareto_mask",

@@ -60,7 +60,7 @@ SENSITIVITY_SIGMAS = np.linspace(-4, 4, 9)
 PITCH_STEP = 0.002
 
 
-def _variants(design: Design) -> list[Design]:
+def variants(design: Design) -> list[Design]:
     """The designs whose curves give the sensitivities: 9 room temperatures, 9 fills, pitch +- 2 mm."""
     # (dataclasses.replace for the pitch: a misplaced seal moves the pitch, not the disc, so a disc
     # that fills its chamber must not make the shorter pitch an invalid design)
@@ -84,7 +84,7 @@ SENSITIVITY_CACHE_SIZE = 64
 
 
 def sensitivities(designs: Sequence[Design], calibration: Calibration, model: str) -> list[tuple[CurveSummary, ...]]:
-    """Each design's 20 variant curves (:func:`_variants`: 9 rooms, 9 fills, 2 pitches), computed in
+    """Each design's 20 variant curves (:func:`variants`: 9 rooms, 9 fills, 2 pitches), computed in
     one physics run for every design not seen lately (model.section.curve_summaries)."""
     cal = calibration.to_json()
     found: dict[Design, tuple[CurveSummary, ...]] = {}
@@ -97,7 +97,7 @@ def sensitivities(designs: Sequence[Design], calibration: Calibration, model: st
             found[d] = hit
             _SENSITIVITY_CACHE.move_to_end((d, cal, model))
     if todo:
-        per = [_variants(d) for d in todo]
+        per = [variants(d) for d in todo]
         flat = curve_summaries([v for vs in per for v in vs], calibration, model)
         k = 0
         for d, vs in zip(todo, per):
@@ -243,4 +243,5 @@ __all__ = [
     "TOLERANCES",
     "robustness",
     "sensitivities",
+    "variants",
 ]
