@@ -19,6 +19,8 @@ interpolated by the simulator (np.interp), so a simulation never calls the physi
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,7 +32,7 @@ from ppsa_designer.model.design import Design
 from ppsa_designer.physics.contraction import contraction_vs_flux
 from ppsa_designer.physics.pose import half_bend, ppsa_spacing
 from ppsa_designer.physics.pouch import bulge_half_thickness
-from ppsa_designer.types import ArrayLike, FloatArray
+from ppsa_designer.types import ArrayLike, FloatArray, IntArray
 
 MODELS = ("physics", "paper")
 
@@ -74,27 +76,65 @@ class UniformTable:
         self.n = len(x)
         self.x_last = float(self.n - 1)
 
-    def __call__(self, x: ArrayLike) -> FloatArray:
-        """y(x), clamped to the end values outside the grid (a 0-d array for a scalar x)."""
+    @classmethod
+    def stacked(cls, tables: Sequence[UniformTable]) -> tuple[UniformTable, IntArray]:
+        """Tables on one grid, one after the other: (the stacked table, each table's first row).
+
+        A lookup of table j is the stacked table's lookup with ``rows`` = j's first row: the same
+        index computation on the shared grid, then the same rows of y and dy (each table keeps
+        its own dy, whose last entry is 0), so the same floats bit for bit. The tables must share
+        the grid and all have, or all lack, the second column y2.
+        """
+        first = tables[0]
+        grid = (first.x0, first.inv_h, first.n)
+        if any((t.x0, t.inv_h, t.n) != grid for t in tables):
+            raise ValueError("stacked tables must share their grid")
+        two = first.y2 is not None
+        if any((t.y2 is not None) != two for t in tables):
+            raise ValueError("stacked tables must all have, or all lack, the second column y2")
+        out = cls.__new__(cls)
+        out.x0, out.inv_h, out.n, out.x_last = first.x0, first.inv_h, first.n, first.x_last
+        out.y = np.concatenate([t.y for t in tables])
+        out.dy = np.concatenate([t.dy for t in tables])
+        out.y2 = np.concatenate([t.y2 for t in tables if t.y2 is not None]) if two else None
+        out.dy2 = np.concatenate([t.dy2 for t in tables if t.dy2 is not None]) if two else None
+        return out, np.arange(len(tables), dtype=np.intp) * first.n
+
+    def __call__(self, x: ArrayLike, rows: IntArray | int | None = None) -> FloatArray:
+        """y(x), clamped to the end values outside the grid (a 0-d array for a scalar x).
+
+        ``rows``: for a stacked table (:meth:`stacked`), the first row of the table each x is looked
+        up in (an int, or an array shaped like x); None or 0 for the first table.
+        """
         u = np.clip((np.asarray(x, dtype=float) - self.x0) * self.inv_h, 0.0, self.x_last)
         i = u.astype(np.intp)
-        return self.y[i] + (u - i) * self.dy[i]
+        f = u - i
+        if rows is not None:
+            i += rows
+        out: FloatArray = self.y[i] + f * self.dy[i]
+        return out
 
-    def both(self, x: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """(y(x), y2(x)) with one index computation (a table built with a second column y2)."""
+    def both(self, x: ArrayLike, rows: IntArray | int | None = None) -> tuple[FloatArray, FloatArray]:
+        """(y(x), y2(x)) with one index computation (a table built with a second column y2);
+        ``rows`` as in :meth:`__call__`."""
         y2, dy2 = self.y2, self.dy2
         if y2 is None or dy2 is None:
             raise TypeError("UniformTable.both needs a table built with a second column y2")
         u = np.clip((np.asarray(x, dtype=float) - self.x0) * self.inv_h, 0.0, self.x_last)
         i = u.astype(np.intp)
         f = u - i
-        return self.y[i] + f * self.dy[i], y2[i] + f * dy2[i]
+        if rows is not None:
+            i += rows
+        g: FloatArray = self.y[i] + f * self.dy[i]
+        g2: FloatArray = y2[i] + f * dy2[i]
+        return g, g2
 
 
 def sigmoid(x: ArrayLike, c1: float, c2: float, c3: float) -> FloatArray:
     """The paper's sigmoid c1 / (1 + exp(-c2 (x - c3))) [same unit as c1]."""
     z = np.clip(-c2 * (np.asarray(x, dtype=float) - c3), -700.0, 700.0)
-    return c1 / (1.0 + np.exp(z))
+    out: FloatArray = c1 / (1.0 + np.exp(z))
+    return out
 
 
 def paper_contraction_vs_flux(flux: ArrayLike) -> FloatArray:
@@ -182,6 +222,83 @@ class SectionModel:
         return float(self.curvature(self.saturation_contraction, 0.0))
 
 
+@dataclass(frozen=True, eq=False)
+class SectionStack:
+    """The section models of several designs, for growing robots of all of them in one engine run.
+
+    Built by :meth:`from_models`. Design j's contraction table is rows ``row_offset[j]`` on of the
+    stacked table ``contraction`` (UniformTable.stacked: a lookup there gives the floats of j's own
+    table bit for bit); the per-design numbers are arrays indexed by design (all SI).
+    """
+
+    models: tuple[SectionModel, ...]
+    model: str
+    flux_grid: FloatArray  # [W/m^2], shared
+    contraction: UniformTable  # the stacked contraction (and bulge) tables
+    row_offset: IntArray  # (D,) first row of each design's table in ``contraction``
+    pouch_length: FloatArray  # (D,) l0 [m]
+    spine_diameter: FloatArray  # (D,) [m]
+    curvature_gain: FloatArray  # (D,) [-]
+    constant_spacing: FloatArray | None  # (D,) d [m] in the paper model; None: from geometry
+    # (section length [m], steps) -> (actuated fraction (D, steps), star-marker step (D,)); see actuation
+    _actuation: dict[tuple[float, int], tuple[FloatArray, IntArray]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
+
+    @classmethod
+    def from_models(cls, models: Sequence[SectionModel]) -> SectionStack:
+        """Stack section models that share the contraction model and the flux grid, and all have a
+        constant spacing or all none (ValueError otherwise)."""
+        ms = tuple(models)
+        if not ms:
+            raise ValueError("a section stack needs at least one section model")
+        first = ms[0]
+        if any(m.model != first.model for m in ms):
+            raise ValueError("stacked section models must share the contraction model")
+        if any(m.flux_grid is not first.flux_grid and not np.array_equal(m.flux_grid, first.flux_grid) for m in ms):
+            raise ValueError("stacked section models must share the flux grid")
+        constant = first.constant_spacing is not None
+        if any((m.constant_spacing is not None) != constant for m in ms):
+            raise ValueError("stacked section models must all have a constant spacing or all none")
+        if len(ms) == 1:
+            table, rows = first.contraction, np.zeros(1, dtype=np.intp)
+        else:
+            table, rows = UniformTable.stacked([m.contraction for m in ms])
+        return cls(
+            models=ms,
+            model=first.model,
+            flux_grid=first.flux_grid,
+            contraction=table,
+            row_offset=rows,
+            pouch_length=np.array([m.pouch_length for m in ms], dtype=float),
+            spine_diameter=np.array([m.spine_diameter for m in ms], dtype=float),
+            curvature_gain=np.array([m.curvature_gain for m in ms], dtype=float),
+            constant_spacing=(np.array([m.constant_spacing for m in ms], dtype=float) if constant else None),
+        )
+
+    def __len__(self) -> int:
+        return len(self.models)
+
+    def actuation(self, section_length: float, n_steps: int) -> tuple[FloatArray, IntArray]:
+        """Each design's actuated fraction of the sections k = 0 .. n_steps - 1 of ``section_length``
+        [m] (Design.actuated_fraction), shape (D, n_steps), and the step after which its star marker
+        (the end of the pouch-carrying part) is taken, shape (D,). Kept per (section_length, n_steps).
+        """
+        key = (float(section_length), int(n_steps))
+        got = self._actuation.get(key)
+        if got is None:
+            ds = key[0]
+            s0 = np.arange(key[1]) * ds
+            act = np.array([m.design.actuated_fraction(s0, s0 + ds) for m in self.models], dtype=float)
+            act = act.reshape(len(self.models), key[1])
+            # 1e-9: a part ending on a section boundary, up to rounding, ends with that section
+            ends = [max(hi for _, hi in m.design.ppsa_intervals()) for m in self.models]
+            star = np.array([int(math.ceil(e / ds - 1e-9)) for e in ends], dtype=np.intp)
+            got = (act, star)
+            self._actuation[key] = got
+        return got
+
+
 def build_section_model(
     design: Design,
     calibration: Calibration = IDENTITY,
@@ -248,6 +365,7 @@ __all__ = [
     "GAMMA_GRID",
     "MODELS",
     "SectionModel",
+    "SectionStack",
     "UniformTable",
     "build_section_model",
     "paper_contraction_vs_flux",

@@ -38,7 +38,7 @@ from numpy.typing import NDArray
 
 from ppsa_designer.constants import SECTION_LENGTH
 from ppsa_designer.errors import InputError
-from ppsa_designer.model.section import SectionModel, UniformTable
+from ppsa_designer.model.section import SectionModel, SectionStack, UniformTable
 from ppsa_designer.physics.light import MIN_DISTANCE, LampProfile
 from ppsa_designer.physics.pose import half_bend, ppsa_spacing
 from ppsa_designer.types import ArrayLike, BoolArray, FloatArray, IntArray
@@ -441,8 +441,71 @@ class _Output:
         )
 
 
+class _Designs:
+    """Each robot's design in a run: its table rows, l0, spine diameter, spacing and bend gain.
+
+    With one design in the run these are that design's numbers (floats, as a lone section model
+    gives them); with several, arrays over the robots, gathered from the stack by design index.
+    Elementwise arithmetic gives the same floats either way, so a robot grows bit for bit as it
+    would in a run of its design alone.
+    """
+
+    def __init__(self, stack: SectionStack, design_index: IntArray, section_length: float, n_steps: int) -> None:
+        self.table = stack.contraction
+        act, star_step = stack.actuation(section_length, n_steps)
+        present = np.unique(design_index)
+        self.single = present.size == 1
+        gain = stack.curvature_gain / stack.pouch_length  # (D,) [1/m]
+        self.di = design_index
+        if self.single:
+            j = int(present[0])
+            self.act_t = act[j]  # (n_steps,)
+            self.star_step: IntArray | int = int(star_step[j])
+            off = int(stack.row_offset[j])
+            self.rows: IntArray | int | None = off if off else None
+            self.l0: FloatArray | float = float(stack.pouch_length[j])
+            self.spine: FloatArray | float = float(stack.spine_diameter[j])
+            cs = stack.constant_spacing
+            self.spacing: FloatArray | float | None = None if cs is None else float(cs[j])
+            self.gain: FloatArray | float = float(gain[j])
+            self.star_steps = {int(star_step[j])}
+        else:
+            self.act_t = np.ascontiguousarray(act.T)  # (n_steps, D)
+            self.act_any = act[present].max(axis=0) > 0.0  # (n_steps,) some robot's section bends
+            self.act_all = act[present].min(axis=0) > 0.0  # every robot's section bends
+            self._stack_numbers = (stack.row_offset, stack.pouch_length, stack.spine_diameter, stack.constant_spacing)
+            self._star_by_design = star_step
+            self._gain_by_design = gain
+            self.star_steps = {int(star_step[j]) for j in present}
+            self._gather()
+
+    def _gather(self) -> None:
+        """The per-robot arrays of several designs from the current design indices."""
+        rows, l0, spine, cs = self._stack_numbers
+        di = self.di
+        r = rows[di]
+        self.rows = np.concatenate([r, r])  # the lookup takes both sides' fluxes at once
+        self.l0, self.spine = l0[di], spine[di]
+        self.spacing = None if cs is None else cs[di]
+        self.gain = self._gain_by_design[di]
+        self.star_step = self._star_by_design[di]
+
+    def keep(self, mask: BoolArray) -> None:
+        """Drop the robots not in ``mask`` (stopped robots leaving the engine's arrays)."""
+        self.di = self.di[mask]
+        if not self.single:
+            self._gather()
+
+    def fraction(self, k: int) -> tuple[FloatArray | float, bool, bool]:
+        """Actuated fraction of step k per robot, and whether any / every robot's is > 0."""
+        if self.single:
+            a: float = self.act_t[k]
+            return a, a > 0.0, a > 0.0
+        return self.act_t[k][self.di], bool(self.act_any[k]), bool(self.act_all[k])
+
+
 def _half_bends(
-    model: SectionModel,
+    des: _Designs,
     lamps: LampArrays,
     shading: str,
     px: FloatArray,
@@ -454,8 +517,9 @@ def _half_bends(
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Steps 1-3 (module docstring) for one section of B robots: (gamma_left, gamma_right, half bend).
 
-    ``scale`` is the curvature gain over l0 times the actuated fraction and the grown length of the
-    step; the half bend [rad] is limited so that the heading never passes a lamp's aim.
+    ``des`` holds each robot's design (table rows, l0, spacing); ``scale`` is the curvature gain
+    over l0 times the actuated fraction and the grown length of the step; the half bend [rad] is
+    limited so that the heading never passes a lamp's aim.
     """
     ql, qr, lim_l, lim_r = side_fluxes(px, py, hx, hy, lamps, shading)
     if pert is not None:
@@ -463,14 +527,14 @@ def _half_bends(
         qr = np.maximum(qr * pert[0] + pert[1], 0.0)
     B = px.shape[0]
     d: FloatArray | float
-    if model.constant_spacing is not None:
-        g = model.contraction(np.concatenate([ql, qr]))
-        d = model.constant_spacing
+    if des.spacing is not None:
+        g = des.table(np.concatenate([ql, qr]), des.rows)
+        d = des.spacing
     else:
-        g, h = model.contraction.both(np.concatenate([ql, qr]))
-        d = ppsa_spacing(model.spine_diameter, h[:B], h[B:])
+        g, h = des.table.both(np.concatenate([ql, qr]), des.rows)
+        d = ppsa_spacing(des.spine, h[:B], h[B:])
     gl, gr = g[:B], g[B:]
-    half: FloatArray = half_bend(gl, gr, model.pouch_length, d) * scale
+    half: FloatArray = half_bend(gl, gr, des.l0, d) * scale
     if pert is not None:
         half *= pert[2]
     if lim_l is lim_r:
@@ -481,13 +545,30 @@ def _half_bends(
     return gl, gr, half
 
 
+def _design_index(
+    model: SectionModel | SectionStack, design_index: ArrayLike | None, B: int
+) -> tuple[SectionStack, IntArray]:
+    """The run's stack and each robot's design in it (a lone section model is a stack of one)."""
+    if isinstance(model, SectionModel):
+        if design_index is not None:
+            raise InputError("design_index", design_index, "is only for a SectionStack")
+        return SectionStack.from_models([model]), np.zeros(B, dtype=np.intp)
+    if design_index is None:
+        raise InputError("design_index", None, "a SectionStack needs each robot's design index")
+    di = np.asarray(design_index)
+    if di.shape != (B,) or di.dtype.kind not in "iu" or (B and (di.min() < 0 or di.max() >= len(model))):
+        raise InputError("design_index", di.tolist(), f"must be {B} whole numbers from 0 to {len(model) - 1}")
+    return model, di.astype(np.intp)
+
+
 def simulate_batch(
-    model: SectionModel,
+    model: SectionModel | SectionStack,
     base: ArrayLike,
     heading: ArrayLike,
     length: ArrayLike,
     lamps: LampArrays,
     *,
+    design_index: ArrayLike | None = None,
     target: Target | None = None,
     obstacles: Iterable[CircleObstacle | PolygonObstacle] = (),
     shading: str = "paper",
@@ -498,18 +579,25 @@ def simulate_batch(
     flux_offset: ArrayLike | None = None,
     bend_gain: ArrayLike | None = None,
 ) -> BatchResult:
-    """Grow B robots of one design in one scene (module docstring).
+    """Grow B robots, of one design or of several, in one scene (module docstring).
 
     Over 80 lines because the loop over sections (about 80) stays one piece: the robots' state is a
     dozen local arrays (positions, headings, masks, grown length, stop reason, star marker) that
     every step rebinds and that shrink when stopped robots are dropped, so cutting the step further
-    would pass and return most of them every step. What stands alone is in helpers: the turn of a
-    section (:func:`_half_bends`, steps 1-3), obstacles (step 4), the recorded path and the output.
+    would pass and return most of them every step. What stands alone is in helpers: the robots'
+    designs (:class:`_Designs`), the turn of a section (:func:`_half_bends`, steps 1-3), obstacles
+    (step 4), the recorded path and the output.
+
+    Robots of several designs (a SectionStack and ``design_index``) grow exactly as each would in a
+    run of its own design: every robot's numbers are its design's, and a robot whose section carries
+    no pouches while others' do is turned by exactly 0 (cos 1, sin 0) and advances by its grown
+    length. Running many designs at once makes the per-section overhead of the loop shared.
 
     Parameters
     ----------
-    model : SectionModel
-        The design's tabulated contraction and spacing (model.build_section_model).
+    model : SectionModel or SectionStack
+        The design's tabulated contraction and spacing (model.build_section_model), or several
+        designs' (model.SectionStack.from_models) with ``design_index``.
     base : array_like, shape (B, 2)
         Base points [m].
     heading : array_like, shape (B, 2)
@@ -517,6 +605,8 @@ def simulate_batch(
     length : array_like, shape (B,) or float
         Grown length of each robot [m].
     lamps : LampArrays
+    design_index : array_like of int, shape (B,), optional
+        With a SectionStack: the design (index into the stack) of each robot.
     target : scene.Target, optional
     obstacles : sequence of scene obstacles
     shading : {"paper", "bearing"}
@@ -535,13 +625,10 @@ def simulate_batch(
         raise InputError("shading", shading, "must be 'paper' or 'bearing'")
     px, py, hx, hy, L = _start_state(base, heading, length)
     B = px.shape[0]
+    stack, di = _design_index(model, design_index, B)
     ds = float(section_length)
     n_steps = int(math.ceil(L.max() / ds - 1e-9))
-    design = model.design
-    s0 = np.arange(n_steps) * ds
-    act = design.actuated_fraction(s0, s0 + ds)
-    act_end = max(hi for _, hi in design.ppsa_intervals())
-    k_act_end = int(math.ceil(act_end / ds - 1e-9))  # step after which the star marker is taken
+    des = _Designs(stack, di, ds, n_steps)
 
     alive = np.ones(B, dtype=bool)
     reason = np.full(B, FULL_LENGTH, dtype=np.int8)
@@ -555,7 +642,6 @@ def simulate_batch(
     box = target.axis_aligned_bounds() if target is not None else None
 
     ones = np.ones(B)
-    gain = model.curvature_gain / model.pouch_length
     pert = _perturbations(B, flux_gain, flux_offset, bend_gain)
     # without a recorded path, robots that have stopped are dropped from the arrays (their final
     # state is written out at their original index) once a quarter of the batch has stopped
@@ -567,13 +653,19 @@ def simulate_batch(
     step_len: FloatArray | float
     for k in range(n_steps):
         was_alive = alive.copy() if record else alive
-        a_k = act[k]
+        a_k, any_act, all_act = des.fraction(k)
         if same_length:
             step_len = min(ds, L[0] - k * ds)
         else:
             step_len = np.clip(L - k * ds, 0.0, ds)
-        if a_k > 0.0:
-            gl, gr, half = _half_bends(model, lamps, shading, px, py, hx, hy, gain * a_k * step_len, pert)
+        if any_act:
+            gl, gr, half = _half_bends(des, lamps, shading, px, py, hx, hy, des.gain * a_k * step_len, pert)
+            if not all_act:  # robots whose section carries no pouches turn by exactly 0
+                flat = a_k == 0.0
+                half[flat] = 0.0
+                if record:
+                    gl[flat] = 0.0
+                    gr[flat] = 0.0
             all_alive = bool(alive.all())
             if not all_alive:
                 half *= alive
@@ -607,9 +699,10 @@ def simulate_batch(
         if circles or polys:  # a robot blocked in this step does not grow in it
             all_alive = bool(alive.all())
         grown += step_len if all_alive else step_len * alive
-        if k + 1 == k_act_end:
-            star[:, 0] = np.where(alive, px, star[:, 0])
-            star[:, 1] = np.where(alive, py, star[:, 1])
+        if k + 1 in des.star_steps:  # the end of some robots' pouch-carrying part
+            at_end = alive if des.single else alive & (des.star_step == k + 1)
+            star[:, 0] = np.where(at_end, px, star[:, 0])
+            star[:, 1] = np.where(at_end, py, star[:, 1])
         if target is not None:
             if box is not None:
                 inside = (px >= box[0]) & (px <= box[1]) & (py >= box[2]) & (py <= box[3])
@@ -639,6 +732,7 @@ def simulate_batch(
                 orig = orig[keep]
                 px, py, hx, hy = px[keep], py[keep], hx[keep], hy[keep]
                 grown, reason, star = grown[keep], reason[keep], star[keep]
+                des.keep(keep)
                 if pert is not None:
                     pert = (pert[0][keep], pert[1][keep], pert[2][keep])
                 if not same_length:

@@ -25,7 +25,7 @@ from ppsa_designer.constants import SECTION_LENGTH
 from ppsa_designer.errors import InfeasibleError
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.scene import Lamp, Target, default_target
-from ppsa_designer.model.section import SectionModel
+from ppsa_designer.model.section import SectionModel, SectionStack
 from ppsa_designer.physics.light import PAPER_IR, LampProfile
 from ppsa_designer.sim.engine import BatchResult, LampArrays, simulate_batch
 from ppsa_designer.types import ArrayLike, BoolArray
@@ -50,9 +50,10 @@ def paper_target() -> Target:
 
 
 def hit_test(
-    model: SectionModel,
+    model: SectionModel | SectionStack,
     offsets: ArrayLike,
     *,
+    design_index: ArrayLike | None = None,
     lamp_scale: float = 1.0,
     profile: LampProfile = PAPER_IR,
     calibration: Calibration = IDENTITY,
@@ -66,6 +67,10 @@ def hit_test(
     bend_gain: ArrayLike | None = None,
 ) -> BatchResult:
     """Run the paper's hit test for an array of offsets [m] in one batch.
+
+    ``model`` is one design's section model, or a stack of several (model.SectionStack) with
+    ``design_index``, the design of each offset's robot (engine.simulate_batch): every robot's
+    result is the one its design alone gives.
 
     With ``early_exit`` a robot stops as a miss once its tip is past the target's far edge: in this
     scene the lamp is always ahead and to the left of the body, so the paper's shading rule only
@@ -88,6 +93,7 @@ def hit_test(
         np.array([1.0, 0.0]),
         length,
         lamps,
+        design_index=design_index,
         target=target,
         shading="paper",
         record=record,
