@@ -12,11 +12,14 @@ CHOICE (the paper scene, used by ``simulate --offset``, ``success-radius`` and t
 * the target 0.6 m x 0.3 m in front of the lamp (scene.default_target).
 
 The success radius is the largest offset that still reaches the target, found to
-:data:`RADIUS_RESOLUTION` by two vectorised sweeps (:func:`success_radius`).
+:data:`RADIUS_RESOLUTION` by two vectorised sweeps (:func:`success_radius`); :func:`success_radii`
+runs the sweeps of many designs together, in one engine run per round.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from functools import partial
 
 import numpy as np
@@ -37,6 +40,7 @@ SWEEP_POINTS = 64  # offsets per sweep: a +-3 cm fine window at 64 points resolv
 COARSE_FACTOR = 4  # the coarse sweep's sections are 4 x SECTION_LENGTH (20 mm)
 COARSE_ERROR = 0.006  # [m] allowance for the coarse sections moving the edge (measured: 3 mm at the paper design)
 MAX_SEARCH_RADIUS = 40.0  # [m] beyond this the search gives up (a lamp ~2000 x the paper's)
+FINE_TRIES = 8  # fine windows tried, each twice as wide, before the search gives up (256 x the first)
 
 
 def paper_lamp(scale: float = 1.0, profile: LampProfile = PAPER_IR) -> Lamp:
@@ -111,6 +115,141 @@ def _first_miss(reached: BoolArray) -> int:
     return int(miss[0]) if miss.size else len(reached)
 
 
+class _RadiusSearch:
+    """One design's success-radius search (:func:`success_radii`), one sweep at a time.
+
+    ``sweep()`` gives the offsets [m] and section length [m] of the next sweep, ``update()`` takes
+    which of them reached; the search ends with ``radius`` [m] or ``error`` set.
+    """
+
+    def __init__(self, upper: float) -> None:
+        self.phase = "coarse"
+        self.hi = upper  # coarse: the sweep's farthest offset [m]
+        self.edge = self.margin = 0.0  # fine: the window's centre and half width [m]
+        self.tries = 0  # fine windows tried
+        self.lo = self.hi_ = 0.0  # finer: the bracket [m]
+        self.grid = np.empty(0)
+        self.radius: float | None = None
+        self.error: InfeasibleError | None = None
+
+    @property
+    def done(self) -> bool:
+        return self.radius is not None or self.error is not None
+
+    def sweep(self) -> tuple[np.ndarray, float]:
+        """The next sweep's offsets [m] and section length [m]."""
+        if self.phase == "coarse":
+            self.grid = np.linspace(0.0, self.hi, SWEEP_POINTS)
+            return self.grid, COARSE_FACTOR * SECTION_LENGTH
+        if self.phase == "fine":
+            lo_off = max(self.edge - self.margin, 0.0)
+            self.grid = np.linspace(lo_off, self.edge + self.margin, SWEEP_POINTS)
+        else:
+            self.grid = np.linspace(self.lo, self.hi_, SWEEP_POINTS)
+        return self.grid, SECTION_LENGTH
+
+    def update(self, reached: BoolArray) -> None:
+        """Move on with the last sweep's hits."""
+        grid = self.grid
+        i = _first_miss(reached)
+        if self.phase == "coarse":
+            if i == len(grid):
+                if self.hi >= MAX_SEARCH_RADIUS:
+                    self.error = InfeasibleError(
+                        f"the robot reaches the target from every offset up to {MAX_SEARCH_RADIUS:g} m; "
+                        "the success radius is beyond what the search covers"
+                    )
+                self.hi *= 2.0
+                return
+            if i == 0:
+                self.radius = 0.0
+                return
+            self.edge = 0.5 * (grid[i - 1] + grid[i])
+            self.margin = 0.5 * (grid[1] - grid[0]) + COARSE_ERROR
+            self.phase = "fine"
+        elif self.phase == "fine":
+            self.tries += 1
+            if i == 0 and grid[0] > 0:  # the edge lies below the window
+                self.edge, self.margin = grid[0], 2 * self.margin
+            elif i == len(grid):  # the edge lies above the window
+                self.edge, self.margin = grid[-1], 2 * self.margin
+            elif i == 0:
+                self.radius = 0.0
+                return
+            else:
+                self.lo, self.hi_ = grid[i - 1], grid[i]
+                self.phase = "finer"
+                self._finish()
+                return
+            if self.tries == FINE_TRIES:
+                self.error = InfeasibleError(
+                    "the success radius search did not converge (the hit/miss boundary moves with resolution)"
+                )
+        else:
+            self.lo, self.hi_ = grid[max(i - 1, 0)], grid[min(i, len(grid) - 1)]
+            self._finish()
+
+    def _finish(self) -> None:
+        if self.hi_ - self.lo <= RADIUS_RESOLUTION:
+            self.radius = float(self.lo)
+
+
+def success_radii(
+    models: Sequence[SectionModel],
+    *,
+    lamp_scale: float = 1.0,
+    profile: LampProfile = PAPER_IR,
+    calibration: Calibration = IDENTITY,
+    upper: float = 3.0,
+    errors: str = "raise",
+) -> list[float]:
+    """The success radius [m] of each design (:func:`success_radius`), the designs' sweeps run together.
+
+    Each design's search goes as :func:`success_radius` says, one sweep at a time; every round runs
+    the sweeps of all designs still searching in one engine run per section length (model.SectionStack:
+    each robot grows exactly as in a run of its own design), so the results equal the one-design
+    search's bit for bit.
+
+    Parameters
+    ----------
+    models : sequence of SectionModel
+        The designs' section models (sharing the contraction model, as SectionStack requires).
+    lamp_scale, profile, calibration, upper
+        As in :func:`success_radius`.
+    errors : {"raise", "nan"}
+        A design whose search fails (InfeasibleError, as :func:`success_radius`): raise the error
+        of the first such design, or give NaN for it.
+    """
+    if errors not in ("raise", "nan"):
+        raise ValueError(f"errors must be 'raise' or 'nan', not {errors!r}")
+    ms = list(models)
+    if not ms:
+        return []
+    stack = SectionStack.from_models(ms)
+    run = partial(hit_test, stack, lamp_scale=lamp_scale, profile=profile, calibration=calibration)
+    searches = [_RadiusSearch(upper) for _ in ms]
+    while True:
+        todo: dict[float, list[tuple[int, np.ndarray]]] = {}
+        for j, sr in enumerate(searches):
+            if not sr.done:
+                grid, ds = sr.sweep()
+                todo.setdefault(ds, []).append((j, grid))
+        if not todo:
+            break
+        for ds, sweeps in todo.items():
+            idx = np.repeat([j for j, _ in sweeps], [len(g) for _, g in sweeps])
+            reached = run(np.concatenate([g for _, g in sweeps]), design_index=idx, section_length=ds).reached
+            at = 0
+            for j, g in sweeps:
+                searches[j].update(reached[at : at + len(g)])
+                at += len(g)
+        if errors == "raise":
+            for sr in searches:
+                if sr.error is not None:
+                    raise sr.error
+    return [math.nan if sr.radius is None else sr.radius for sr in searches]
+
+
 def success_radius(
     model: SectionModel,
     *,
@@ -127,47 +266,10 @@ def success_radius(
     reaches) brackets the region's outer edge; a fine sweep at the simulator's resolution over
     the coarse cell plus COARSE_ERROR on each side (widened if the edge is not inside) finds it to 1 mm. The coarse
     sections move the edge by under 1 cm at the paper design (tests/sim/test_hittest.py), well inside
-    the margin.
+    the margin. Raises InfeasibleError when every offset up to MAX_SEARCH_RADIUS reaches, or when
+    FINE_TRIES fine windows do not hold the edge. The search of :func:`success_radii` for one design.
     """
-    run = partial(hit_test, model, lamp_scale=lamp_scale, profile=profile, calibration=calibration)
-    hi = upper
-    while True:
-        grid = np.linspace(0.0, hi, SWEEP_POINTS)
-        reached = run(grid, section_length=COARSE_FACTOR * SECTION_LENGTH).reached
-        i = _first_miss(reached)
-        if i < len(grid):
-            break
-        if hi >= MAX_SEARCH_RADIUS:
-            raise InfeasibleError(
-                f"the robot reaches the target from every offset up to {MAX_SEARCH_RADIUS:g} m; "
-                "the success radius is beyond what the search covers"
-            )
-        hi *= 2.0
-    if i == 0:
-        return 0.0
-    edge = 0.5 * (grid[i - 1] + grid[i])
-    margin = 0.5 * (grid[1] - grid[0]) + COARSE_ERROR
-    for _ in range(8):
-        lo_off = max(edge - margin, 0.0)
-        fine = np.linspace(lo_off, edge + margin, SWEEP_POINTS)
-        r = run(fine).reached
-        j = _first_miss(r)
-        if j == 0 and lo_off > 0:  # the edge lies below the window
-            edge, margin = lo_off, 2 * margin
-            continue
-        if j == len(fine):  # the edge lies above the window
-            edge, margin = fine[-1], 2 * margin
-            continue
-        if j == 0:
-            return 0.0
-        lo, hi_ = fine[j - 1], fine[j]
-        while hi_ - lo > RADIUS_RESOLUTION:
-            finer = np.linspace(lo, hi_, SWEEP_POINTS)
-            rr = run(finer).reached
-            m = _first_miss(rr)
-            lo, hi_ = finer[max(m - 1, 0)], finer[min(m, len(finer) - 1)]
-        return float(lo)
-    raise InfeasibleError("the success radius search did not converge (the hit/miss boundary moves with resolution)")
+    return success_radii([model], lamp_scale=lamp_scale, profile=profile, calibration=calibration, upper=upper)[0]
 
 
 __all__ = [
@@ -178,8 +280,10 @@ __all__ = [
     "ROBOT_LENGTH",
     "START_BEFORE_LAMP",
     "SWEEP_POINTS",
+    "FINE_TRIES",
     "hit_test",
     "paper_lamp",
     "paper_target",
+    "success_radii",
     "success_radius",
 ]
