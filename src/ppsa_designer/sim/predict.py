@@ -7,8 +7,12 @@ contraction model ("physics" default, or "paper"; see model.py). Section models 
 
 from __future__ import annotations
 
+import math
+import threading
+from collections import OrderedDict
+from collections.abc import Mapping, Sequence
 from functools import lru_cache
-from typing import TYPE_CHECKING, Any, TypedDict, overload
+from typing import TYPE_CHECKING, Any, TypeAlias, TypedDict, overload
 
 import numpy as np
 
@@ -22,7 +26,7 @@ from ppsa_designer.types import ArrayLike, BoolArray, FloatArray, FloatLike
 
 if TYPE_CHECKING:
     from ppsa_designer.model.scene import Scene
-    from ppsa_designer.sim.engine import BatchResult
+    from ppsa_designer.sim.engine import BatchResult, LampArrays
     from ppsa_designer.sim.preview import PreviewPose
 
 DEFAULT_MODEL = "physics"
@@ -309,15 +313,154 @@ def success_radius(
     )
 
 
-#: (256 entries, as the section-model cache: more than the ~150 designs one optimiser run evaluates)
-@lru_cache(maxsize=256)
-def _cached_success_radius(
-    design: Design, calibration_json: str, lamp_scale: float, model: str, ambient: float | None
-) -> float:
-    from ppsa_designer.sim.hittest import success_radius as _sr
+def success_radii(
+    designs: Sequence[Design],
+    calibration: Calibration | None = None,
+    lamp_scale: float = 1.0,
+    model: str = DEFAULT_MODEL,
+    ambient_temperature: float | None = None,
+    *,
+    errors: str = "raise",
+) -> list[float]:
+    """:func:`success_radius` of each design [m], the radii not yet cached found together
+    (sim.hittest.success_radii: the designs' sweeps share engine runs) and then cached, so a later
+    :func:`success_radius` of one of them is a lookup. The same floats as :func:`success_radius`.
 
-    sm = _cached_model(design, calibration_json, model, ambient)
-    return _sr(sm, lamp_scale=lamp_scale, calibration=_calibration_of(calibration_json))
+    ``errors``: a design whose search fails (InfeasibleError): "raise" the first such error, or
+    "nan" for a NaN in its place (not cached: :func:`success_radius` of it raises).
+    """
+    from ppsa_designer.sim.hittest import success_radii as _radii
+
+    cal = calibration or IDENTITY
+    cal_json = cal.to_json()
+    scale = float(lamp_scale)
+    keys = [(d, cal_json, scale, model, _ambient_key(d, ambient_temperature)) for d in designs]
+    known: dict[_RadiusKey, float] = {}
+    for key in keys:
+        got = _cached_success_radius.get(key)
+        if got is not None:
+            known[key] = got
+    missing = list(dict.fromkeys(key for key in keys if key not in known))
+    if missing:
+        models = [_cached_model(key[0], cal_json, model, key[4]) for key in missing]
+        radii = _radii(models, lamp_scale=scale, calibration=_calibration_of(cal_json), errors=errors)
+        for key, r in zip(missing, radii):
+            known[key] = r
+            if not math.isnan(r):
+                _cached_success_radius.put(key, r)
+    return [known[key] for key in keys]
+
+
+def hit_test_reached_many(
+    designs: Sequence[Design],
+    offsets: float | Sequence[ArrayLike],
+    perts: Sequence[Mapping[str, Any]],
+    calibration: Calibration,
+    model: str,
+    lamp_scale: float = 1.0,
+) -> list[BoolArray]:
+    """Whether each perturbed sample of each design reaches the paper's hit-test target, every
+    design's samples grown in one engine run (model.SectionStack): per design the same array as its
+    own hit test with its perturbations (solver.reach.hit_test_reached).
+
+    Parameters
+    ----------
+    designs : sequence of Design
+    offsets : float, or one entry per design (a float or an array of its samples' offsets) [m]
+    perts : sequence of dict
+        Per design, its samples' perturbations: ``flux_gain`` (n,) and ``flux_offset``,
+        ``bend_gain`` (engine.simulate_batch), as solver.reach.perturbations draws them.
+    calibration : Calibration
+    model : {"physics", "paper"}
+    lamp_scale : float
+    """
+    from ppsa_designer.model.section import SectionStack
+    from ppsa_designer.sim.hittest import hit_test as _hit
+
+    if len(perts) != len(designs):
+        raise InputError("perts", len(perts), f"must be one set of perturbations per design ({len(designs)})")
+    if not designs:
+        return []
+    per = [offsets] * len(designs) if isinstance(offsets, (int, float)) else list(offsets)
+    if len(per) != len(designs):
+        raise InputError("offsets", offsets, f"must be one offset (or array of offsets) per design ({len(designs)})")
+    sizes = [int(np.asarray(p["flux_gain"]).size) for p in perts]
+
+    def joined(values: Sequence[Any], default: float) -> FloatArray:
+        """Per design (None: the engine's no-perturbation value), each broadcast to its samples."""
+        return np.concatenate(
+            [np.broadcast_to(np.asarray(default if v is None else v, dtype=float), (n,)) for v, n in zip(values, sizes)]
+        )
+
+    stack = SectionStack.from_models([section_model(d, calibration, model) for d in designs])
+    reached = _hit(
+        stack,
+        joined(per, 0.0),
+        design_index=np.repeat(np.arange(len(designs)), sizes),
+        lamp_scale=lamp_scale,
+        calibration=calibration,
+        flux_gain=joined([p.get("flux_gain") for p in perts], 1.0),
+        flux_offset=joined([p.get("flux_offset") for p in perts], 0.0),
+        bend_gain=joined([p.get("bend_gain") for p in perts], 1.0),
+    ).reached
+    bounds = np.cumsum([0, *sizes])
+    return [reached[bounds[j] : bounds[j + 1]] for j in range(len(designs))]
+
+
+#: A success radius's cache key: (design, calibration JSON, lamp scale, model, ambient key)
+_RadiusKey: TypeAlias = tuple[Design, str, float, str, float | None]
+
+
+class _RadiusCache:
+    """Success radii [m] by :data:`_RadiusKey`, the most recently used ``maxsize`` kept (as
+    functools.lru_cache keeps them), and filled by :func:`success_radii` too (an lru_cache cannot be)."""
+
+    def __init__(self, maxsize: int) -> None:
+        self.maxsize = maxsize
+        self._radii: OrderedDict[_RadiusKey, float] = OrderedDict()
+        self._lock = threading.Lock()
+
+    def get(self, key: _RadiusKey) -> float | None:
+        """The cached radius (now the most recently used), or None."""
+        with self._lock:
+            r = self._radii.get(key)
+            if r is not None:
+                self._radii.move_to_end(key)
+            return r
+
+    def put(self, key: _RadiusKey, radius: float) -> None:
+        """Keep a radius, dropping the least recently used beyond ``maxsize``."""
+        with self._lock:
+            self._radii[key] = radius
+            self._radii.move_to_end(key)
+            while len(self._radii) > self.maxsize:
+                self._radii.popitem(last=False)
+
+    def cache_clear(self) -> None:
+        """Forget every radius."""
+        with self._lock:
+            self._radii.clear()
+
+    def __len__(self) -> int:
+        return len(self._radii)
+
+    def __call__(
+        self, design: Design, calibration_json: str, lamp_scale: float, model: str, ambient: float | None
+    ) -> float:
+        """The radius of one key, searched (sim.hittest.success_radius) and kept if not cached."""
+        from ppsa_designer.sim.hittest import success_radius as _sr
+
+        key = (design, calibration_json, lamp_scale, model, ambient)
+        got = self.get(key)
+        if got is None:
+            sm = _cached_model(design, calibration_json, model, ambient)
+            got = _sr(sm, lamp_scale=lamp_scale, calibration=_calibration_of(calibration_json))
+            self.put(key, got)
+        return got
+
+
+#: (256 entries, as the section-model cache: more than the ~150 designs one optimiser run evaluates)
+_cached_success_radius = _RadiusCache(maxsize=256)
 
 
 def path_peak_flux(
@@ -343,37 +486,88 @@ def path_peak_flux(
         ``flux_w_m2`` (paper scale, calibration and lamp scale included), ``point_m`` [x, y],
         ``arc_length_m`` along the path, ``robot`` (index; 0 for the hit test), ``where`` (text).
     """
-    from ppsa_designer.sim.engine import LampArrays, side_fluxes
+    from ppsa_designer.sim.engine import LampArrays
 
     cal = calibration or IDENTITY
     if scene is None:
-        from ppsa_designer.sim.hittest import paper_lamp
+        return path_peak_flux_many(
+            [design], cal, lamp_scale, model, ambient_temperature, offsets=None if offset_m is None else [offset_m]
+        )[0]
+    runs = simulate_scene(scene, cal, model)
+    paths = [np.asarray(r["path_m"], dtype=float) for r in runs]
+    lamps = [
+        LampArrays.from_lamps(
+            scene.lamps,
+            flux_scale=cal.flux_scale,
+            flux_fit=cal.flux_fit,
+            design=r.design,
+            correction=dict(cal.pouch_correction) or None,
+        )
+        for r in scene.robots
+    ]
+    return _peak_on_paths(paths, lamps, scene.shading, "the scene")
 
-        if offset_m is None:
-            offset_m = 0.9 * success_radius(design, cal, lamp_scale, model, ambient_temperature)
-        res = hit_test(design, [offset_m], cal, lamp_scale, model, ambient_temperature, record=True)["result"]
-        assert res.path is not None and res.n_points is not None  # recorded
-        paths = [np.asarray(res.path[0, : int(res.n_points[0])], dtype=float)]
-        lamps: list[LampArrays] = [
-            LampArrays.from_lamps([paper_lamp(lamp_scale)], flux_scale=cal.flux_scale, flux_fit=cal.flux_fit)
-        ]
-        shading = "paper"
-        label = f"the paper's hit test at offset {offset_m:.3f} m (lamp scale {lamp_scale:g})"
-    else:
-        runs = simulate_scene(scene, cal, model)
-        paths = [np.asarray(r["path_m"], dtype=float) for r in runs]
-        lamps = [
-            LampArrays.from_lamps(
-                scene.lamps,
-                flux_scale=cal.flux_scale,
-                flux_fit=cal.flux_fit,
-                design=r.design,
-                correction=dict(cal.pouch_correction) or None,
-            )
-            for r in scene.robots
-        ]
-        shading = scene.shading
-        label = "the scene"
+
+def path_peak_flux_many(
+    designs: Sequence[Design],
+    calibration: Calibration | None = None,
+    lamp_scale: float = 1.0,
+    model: str = DEFAULT_MODEL,
+    ambient_temperature: float | None = None,
+    *,
+    offsets: Sequence[float] | None = None,
+) -> list[dict[str, Any]]:
+    """:func:`path_peak_flux` of each design in the paper's hit test (no scene), the designs' recorded
+    hit tests grown in one engine run (model.SectionStack): the same dicts as one design at a time.
+
+    ``offsets`` [m]: one per design; default 0.9 x each design's success radius (:func:`success_radii`).
+    """
+    from ppsa_designer.model.section import SectionStack
+    from ppsa_designer.sim.engine import LampArrays
+    from ppsa_designer.sim.hittest import hit_test as _hit
+    from ppsa_designer.sim.hittest import paper_lamp
+
+    cal = calibration or IDENTITY
+    if not designs:
+        return []
+    if offsets is None:
+        offsets = [0.9 * r for r in success_radii(designs, cal, lamp_scale, model, ambient_temperature)]
+    off = np.asarray(offsets, dtype=float)
+    if off.shape != (len(designs),):
+        raise InputError("offsets", offsets, f"must be one offset per design ({len(designs)})")
+    if np.any(~np.isfinite(off)) or np.any(off < 0):
+        raise InputError("offset_m", offsets, "must be zero or positive and finite")
+    stack = SectionStack.from_models([section_model(d, cal, model, ambient_temperature) for d in designs])
+    res = _hit(
+        stack,
+        off,
+        design_index=np.arange(len(designs)),
+        lamp_scale=lamp_scale,
+        calibration=cal,
+        record=True,
+        early_exit=False,
+    )
+    assert res.path is not None and res.n_points is not None  # recorded
+    lamps = [LampArrays.from_lamps([paper_lamp(lamp_scale)], flux_scale=cal.flux_scale, flux_fit=cal.flux_fit)]
+    return [
+        _peak_on_paths(
+            [np.asarray(res.path[j, : int(res.n_points[j])], dtype=float)],
+            lamps,
+            "paper",
+            f"the paper's hit test at offset {o:.3f} m (lamp scale {lamp_scale:g})",
+        )
+        for j, o in enumerate(offsets)
+    ]
+
+
+def _peak_on_paths(
+    paths: Sequence[FloatArray], lamps: Sequence[LampArrays], shading: str, label: str
+) -> dict[str, Any]:
+    """The highest flux a lit PPSA line meets on any of ``paths`` (each (N, 2) [m]), with ``lamps``
+    (one per path, or one for all) and the shading rule: :func:`path_peak_flux`'s dict, ``where``
+    beginning with ``label``."""
+    from ppsa_designer.sim.engine import side_fluxes
+
     best: dict[str, Any] = {"flux_w_m2": 0.0, "point_m": [0.0, 0.0], "arc_length_m": 0.0, "robot": 0}
     for k, p in enumerate(paths):
         if len(p) < 2:
@@ -734,9 +928,11 @@ __all__ = [
     "curvature_report",
     "flux_at_distance",
     "hit_test",
+    "hit_test_reached_many",
     "lamp_profile",
     "paper_scene",
     "path_peak_flux",
+    "path_peak_flux_many",
     "performance",
     "plateau_flux",
     "pouch_report",
@@ -748,5 +944,6 @@ __all__ = [
     "section_model",
     "scene_robot_reached",
     "simulate_scene",
+    "success_radii",
     "success_radius",
 ]
