@@ -5,9 +5,11 @@ the vectorised engine grows every robot of the sweep at once; the plain scalar r
 (sim.simulate_scalar: one robot, one section at a time, pure Python) grows an evenly strided subset
 of the same sweep (running all of it would take minutes). Rates are full growth simulations per
 second (each robot grown until it reaches the target or its full 1.8 m). Also times the success
-radius (warm, median) and `ppsa-design --help` (median of fresh processes).
+radius (warm, median), the success radii of --designs sampled designs (solver.explore.sample_designs)
+one design at a time against all of them stacked in shared engine runs (sim.hittest.success_radii;
+section models tabulated beforehand, best of 3), and `ppsa-design --help` (median of fresh processes).
 
-    python benchmarks/bench_sim.py [--json] [--n 20000]
+    python benchmarks/bench_sim.py [--json] [--n 20000] [--designs 64]
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ def main() -> None:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--n", type=int, default=20000, help="offsets in the sweep")
     ap.add_argument("--scalar-every", type=int, default=100, help="stride of the scalar subset")
+    ap.add_argument("--designs", type=int, default=64, help="sampled designs of the stacked success radii")
     args = ap.parse_args()
 
     from ppsa_designer.constants import SECTION_LENGTH
@@ -64,6 +67,21 @@ def main() -> None:
         times.append(time.perf_counter() - t0)
     t_radius = statistics.median(times)
 
+    from ppsa_designer.sim.hittest import success_radii
+    from ppsa_designer.solver.explore import sample_designs
+    from ppsa_designer.solver.optimise import load_problem
+
+    sampled = [predict.section_model(d) for d in sample_designs(load_problem(None), args.designs, 0)]
+    t_one = t_stack = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        one = [success_radius(m) for m in sampled]
+        t_one = min(t_one, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        stacked = success_radii(sampled, errors="nan")
+        t_stack = min(t_stack, time.perf_counter() - t0)
+    radii_agree = np.array_equal(np.array(one), np.array(stacked), equal_nan=True)
+
     help_times = []
     exe = shutil.which("ppsa-design")
     cmd = [exe, "--help"] if exe else [sys.executable, "-m", "ppsa_designer.cli", "--help"]
@@ -77,6 +95,11 @@ def main() -> None:
         "scalar_sims_per_s": len(sub) / t_scalar,
         "ratio": (args.n / t_batch) / (len(sub) / t_scalar),
         "success_radius_ms": 1e3 * t_radius,
+        "radii_one_by_one_s": t_one,
+        "radii_stacked_s": t_stack,
+        "radii_ratio": t_one / t_stack,
+        "radii_designs": len(sampled),
+        "radii_stacked_equal_one_by_one": radii_agree,
         "help_s": statistics.median(help_times),
         "section_length_m": SECTION_LENGTH,
         "sweep_offsets": args.n,
@@ -93,6 +116,10 @@ def main() -> None:
         print(f"scalar loop  : {out['scalar_sims_per_s']:10.0f} simulations/s ({len(sub)} of the same offsets)")
         print(f"ratio        : {out['ratio']:10.0f} x")
         print(f"success radius (warm, median of 15): {out['success_radius_ms']:.1f} ms")
+        print(
+            f"success radii of {len(sampled)} designs (best of 3): one by one {t_one:.3f} s, "
+            f"stacked {t_stack:.3f} s, ratio {out['radii_ratio']:.1f} x (equal: {radii_agree})"
+        )
         print(f"ppsa-design --help (median of 5): {out['help_s']:.3f} s")
         print(f"scalar and batch agree on hit/miss: {agree}")
 
