@@ -15,6 +15,8 @@ Two contraction models (``model=``):
 A calibration's ``contraction_fit`` replaces gamma(Q) in either model; its ``curvature_gain``
 multiplies every bend. The contraction curve is tabulated once per design on :data:`FLUX_GRID` and
 interpolated by the simulator (np.interp), so a simulation never calls the physics chain itself.
+:class:`SectionStack` holds several designs' section models for an engine run that grows robots of
+all of them at once (their tables one after the other, looked up with a row offset).
 """
 
 from __future__ import annotations

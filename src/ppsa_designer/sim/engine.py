@@ -3,7 +3,10 @@
 The paper's model is quasi-static: a section's flux depends only on where the sections between it
 and the base have put it, so one pass from base to tip gives the settled pose. The engine grows B
 robots at once in sections of :data:`~ppsa_designer.constants.SECTION_LENGTH` of grown length; each
-step is a handful of numpy operations on arrays of length B.
+step is a handful of numpy operations on arrays of length B. The robots may be of one design (a
+SectionModel) or of several (a model.SectionStack and each robot's design index): every robot then
+takes its own design's table, l0, spacing and actuated fraction, and grows bit for bit as it would in
+a run of its design alone, while the loop's per-section overhead is shared by all the designs.
 
 Per section:
 

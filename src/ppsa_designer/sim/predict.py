@@ -3,6 +3,9 @@
 Each function takes a Design, SI arrays or floats, an optional Calibration (None = identity) and a
 contraction model ("physics" default, or "paper"; see model.py). Section models are cached per
 (design, calibration, model, ambient), so repeated predictions for a design do not tabulate again.
+A few take many designs at once (:func:`success_radii`, :func:`hit_test_reached_many`,
+:func:`path_peak_flux_many`): their robots grow in shared engine runs (model.SectionStack), with the
+same results as one design at a time.
 """
 
 from __future__ import annotations
