@@ -217,3 +217,22 @@ def test_path_peak_flux_many_is_per_design(designs):
     ]
     with pytest.raises(InputError):
         predict.path_peak_flux_many(designs, offsets=offs[:-1])
+
+
+def test_a_design_turning_sharply_leaves_the_others_as_alone(models):
+    """The engine turns by the cos/sin series unless a robot turns by 0.05 rad or more in a
+    section; that choice is each design's own, as in its run alone (here one design's gain of 12
+    turns it by up to ~0.5 rad per 20 mm section, the others stay below 0.05 rad)."""
+    from dataclasses import replace
+
+    sharp = [replace(models[0], curvature_gain=12.0)] + models[1:]
+    stack = SectionStack.from_models(sharp)
+    D = len(sharp)
+    off = np.linspace(0.0, 1.0, 16)
+    di = np.repeat(np.arange(D), off.size)
+    offs = np.tile(off, D)
+    for ds in (SECTION_LENGTH, 4 * SECTION_LENGTH):
+        many = hit_test(stack, offs, design_index=di, section_length=ds)
+        for j, m in enumerate(sharp):
+            rows = di == j
+            _assert_same(hit_test(m, offs[rows], section_length=ds), many, rows, FIELDS)

@@ -444,6 +444,19 @@ class _Output:
         )
 
 
+#: The engine turns a section by the 4th/5th-order series for cos and sin of the half bend when
+#: every robot's |half| < 0.05 rad, i.e. half^2 < 2.5e-3 [rad^2] (series error below 2e-11; at 5 mm
+#: sections the half bend stays under 0.02 rad), else by np.cos and np.sin.
+_SERIES_H2 = 2.5e-3
+
+
+def _series_cos_sin(half: FloatArray, h2: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """(cos, sin) of small angles ``half`` [rad] by their 4th/5th-order series; ``h2`` = half^2."""
+    ch: FloatArray = 1.0 + h2 * (h2 * (1.0 / 24.0) - 0.5)
+    sh: FloatArray = half * (1.0 + h2 * (h2 * (1.0 / 120.0) - 1.0 / 6.0))
+    return ch, sh
+
+
 class _Designs:
     """Each robot's design in a run: its table rows, l0, spine diameter, spacing and bend gain.
 
@@ -455,6 +468,7 @@ class _Designs:
 
     def __init__(self, stack: SectionStack, design_index: IntArray, section_length: float, n_steps: int) -> None:
         self.table = stack.contraction
+        self.n_designs = len(stack)
         act, star_step = stack.actuation(section_length, n_steps)
         present = np.unique(design_index)
         self.single = present.size == 1
@@ -498,6 +512,13 @@ class _Designs:
         self.di = self.di[mask]
         if not self.single:
             self._gather()
+
+    def all_below(self, values: FloatArray, limit: float) -> BoolArray:
+        """Per robot: whether every robot of its design has a value below ``limit`` (NaN is not)."""
+        top = np.full(self.n_designs, -np.inf)
+        np.maximum.at(top, self.di, values)  # NaN propagates, as in values.max()
+        below: BoolArray = (top < limit)[self.di]
+        return below
 
     def fraction(self, k: int) -> tuple[FloatArray | float, bool, bool]:
         """Actuated fraction of step k per robot, and whether any / every robot's is > 0."""
@@ -675,11 +696,14 @@ def simulate_batch(
             # rotate by half (mid-section heading) then by the other half; |half| < 0.02 rad, so the
             # 4th/5th-order series for cos/sin where the bend is small (always at 5 mm sections)
             h2 = half * half
-            if h2.max() < 2.5e-3:  # |half| < 0.05 rad: series error below 2e-11
-                ch = 1.0 + h2 * (h2 * (1.0 / 24.0) - 0.5)
-                sh = half * (1.0 + h2 * (h2 * (1.0 / 120.0) - 1.0 / 6.0))
+            if h2.max() < _SERIES_H2:
+                ch, sh = _series_cos_sin(half, h2)
             else:
                 ch, sh = np.cos(half), np.sin(half)
+                if not des.single:  # the choice is each design's, as in a run of its robots alone
+                    small = des.all_below(h2, _SERIES_H2)
+                    if small.any():
+                        ch[small], sh[small] = _series_cos_sin(half[small], h2[small])
             mx = hx * ch - hy * sh
             my = hx * sh + hy * ch
             nhx = mx * ch - my * sh
