@@ -615,7 +615,12 @@ def simulate_batch(
     Robots of several designs (a SectionStack and ``design_index``) grow exactly as each would in a
     run of its own design: every robot's numbers are its design's, and a robot whose section carries
     no pouches while others' do is turned by exactly 0 (cos 1, sin 0) and advances by its grown
-    length. Running many designs at once makes the per-section overhead of the loop shared.
+    length, and the choice of the cos/sin series is each design's. "Alone" means a run of the same
+    robots of that design; one caveat: a run whose robots all have one length ends after
+    ceil(L / ds - 1e-9) sections, a run of several lengths stops each robot once its grown length is
+    within 1e-12 m of L, so a design whose robots share a length that is within ~1e-9 sections of
+    a whole number of sections, stacked with robots of other lengths, can grow one more (tiny)
+    section than alone. Running many designs at once shares the loop's per-section overhead.
 
     Parameters
     ----------
