@@ -84,3 +84,27 @@ def test_explore_command(tmp_path, capsys):
     code = main(["explore", "--samples", "4", "--scheduler", "http://nowhere", "--out", str(tmp_path / "s")])
     assert code == 2 and "--scheduler" in capsys.readouterr().err
     assert not (tmp_path / "s").exists()
+
+
+def test_a_chunk_gives_the_rows_each_design_gives_alone():
+    # evaluate_chunk shares engine runs and physics calls among its designs: the same rows, bit for bit
+    import math
+
+    from ppsa_designer.sim import predict
+    from ppsa_designer.solver import robustness
+    from ppsa_designer.solver.explore import evaluate_chunk, evaluate_design
+    from ppsa_designer.solver.optimise import load_problem
+    from ppsa_designer.solver.solve import PAPER_SUCCESS_RADIUS
+
+    designs = sample_designs(load_problem(None), 40, 4)
+    alone = [evaluate_design(d, 7 + i, 4, PAPER_SUCCESS_RADIUS) for i, d in enumerate(designs)]
+    for cache in (predict._cached_model, predict._cached_success_radius, predict._cached_peak):
+        cache.cache_clear()
+    robustness._SENSITIVITY_CACHE.clear()
+    together = evaluate_chunk(designs, 7, 4, PAPER_SUCCESS_RADIUS)
+    assert sum(r["feasible"] for r in alone) >= 5  # the Monte Carlo path is exercised
+    for a, b in zip(alone, together):
+        assert a.keys() == b.keys()
+        for k in a:
+            same = a[k] == b[k] or (isinstance(a[k], float) and math.isnan(a[k]) and math.isnan(b[k]))
+            assert same, (k, a[k], b[k])

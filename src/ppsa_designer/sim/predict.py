@@ -15,7 +15,7 @@ import threading
 from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from functools import lru_cache
-from typing import TYPE_CHECKING, Any, TypeAlias, TypedDict, overload
+from typing import TYPE_CHECKING, Any, Generic, TypeAlias, TypedDict, TypeVar, overload
 
 import numpy as np
 
@@ -412,40 +412,46 @@ def hit_test_reached_many(
 
 #: A success radius's cache key: (design, calibration JSON, lamp scale, model, ambient key)
 _RadiusKey: TypeAlias = tuple[Design, str, float, str, float | None]
+_K = TypeVar("_K")
+_V = TypeVar("_V")
 
 
-class _RadiusCache:
-    """Success radii [m] by :data:`_RadiusKey`, the most recently used ``maxsize`` kept (as
-    functools.lru_cache keeps them), and filled by :func:`success_radii` too (an lru_cache cannot be)."""
+class _Kept(Generic[_K, _V]):
+    """Values by key, the most recently used ``maxsize`` kept (as functools.lru_cache keeps them),
+    and filled by the batch functions too (an lru_cache cannot be)."""
 
     def __init__(self, maxsize: int) -> None:
         self.maxsize = maxsize
-        self._radii: OrderedDict[_RadiusKey, float] = OrderedDict()
+        self._values: OrderedDict[_K, _V] = OrderedDict()
         self._lock = threading.Lock()
 
-    def get(self, key: _RadiusKey) -> float | None:
-        """The cached radius (now the most recently used), or None."""
+    def get(self, key: _K) -> _V | None:
+        """The cached value (now the most recently used), or None."""
         with self._lock:
-            r = self._radii.get(key)
-            if r is not None:
-                self._radii.move_to_end(key)
-            return r
+            v = self._values.get(key)
+            if v is not None:
+                self._values.move_to_end(key)
+            return v
 
-    def put(self, key: _RadiusKey, radius: float) -> None:
-        """Keep a radius, dropping the least recently used beyond ``maxsize``."""
+    def put(self, key: _K, value: _V) -> None:
+        """Keep a value, dropping the least recently used beyond ``maxsize``."""
         with self._lock:
-            self._radii[key] = radius
-            self._radii.move_to_end(key)
-            while len(self._radii) > self.maxsize:
-                self._radii.popitem(last=False)
+            self._values[key] = value
+            self._values.move_to_end(key)
+            while len(self._values) > self.maxsize:
+                self._values.popitem(last=False)
 
     def cache_clear(self) -> None:
-        """Forget every radius."""
+        """Forget every value."""
         with self._lock:
-            self._radii.clear()
+            self._values.clear()
 
     def __len__(self) -> int:
-        return len(self._radii)
+        return len(self._values)
+
+
+class _RadiusCache(_Kept[_RadiusKey, float]):
+    """Success radii [m] by :data:`_RadiusKey`, filled by :func:`success_radii` too."""
 
     def __call__(
         self, design: Design, calibration_json: str, lamp_scale: float, model: str, ambient: float | None
@@ -540,27 +546,42 @@ def path_peak_flux_many(
         raise InputError("offsets", offsets, f"must be one offset per design ({len(designs)})")
     if np.any(~np.isfinite(off)) or np.any(off < 0):
         raise InputError("offset_m", offsets, "must be zero or positive and finite")
-    stack = SectionStack.from_models([section_model(d, cal, model, ambient_temperature) for d in designs])
-    res = _hit(
-        stack,
-        off,
-        design_index=np.arange(len(designs)),
-        lamp_scale=lamp_scale,
-        calibration=cal,
-        record=True,
-        early_exit=False,
-    )
-    assert res.path is not None and res.n_points is not None  # recorded
-    lamps = [LampArrays.from_lamps([paper_lamp(lamp_scale)], flux_scale=cal.flux_scale, flux_fit=cal.flux_fit)]
-    return [
-        _peak_on_paths(
-            [np.asarray(res.path[j, : int(res.n_points[j])], dtype=float)],
-            lamps,
-            "paper",
-            f"the paper's hit test at offset {o:.3f} m (lamp scale {lamp_scale:g})",
-        )
-        for j, o in enumerate(offsets)
+    cal_json = cal.to_json()
+    keys = [
+        (d, cal_json, float(lamp_scale), model, _ambient_key(d, ambient_temperature), float(o))
+        for d, o in zip(designs, off)
     ]
+    found = {k: v for k in keys if (v := _cached_peak.get(k)) is not None}
+    missing = list(dict.fromkeys(k for k in keys if k not in found))
+    if missing:
+        stack = SectionStack.from_models([section_model(k[0], cal, model, ambient_temperature) for k in missing])
+        res = _hit(
+            stack,
+            np.array([k[5] for k in missing]),
+            design_index=np.arange(len(missing)),
+            lamp_scale=lamp_scale,
+            calibration=cal,
+            record=True,
+            early_exit=False,
+        )
+        assert res.path is not None and res.n_points is not None  # recorded
+        lamps = [LampArrays.from_lamps([paper_lamp(lamp_scale)], flux_scale=cal.flux_scale, flux_fit=cal.flux_fit)]
+        for j, k in enumerate(missing):
+            found[k] = _peak_on_paths(
+                [np.asarray(res.path[j, : int(res.n_points[j])], dtype=float)],
+                lamps,
+                "paper",
+                f"the paper's hit test at offset {k[5]:.3f} m (lamp scale {lamp_scale:g})",
+            )
+            _cached_peak.put(k, found[k])
+    return [dict(found[k]) for k in keys]
+
+
+#: A hit-test path peak's cache key: the radius key and the offset [m]
+_PeakKey: TypeAlias = tuple[Design, str, float, str, float | None, float]
+#: Path peaks of the designs seen last (the film checks of the constraints ask for each design's
+#: once per evaluation; 256 entries as the radius cache)
+_cached_peak: _Kept[_PeakKey, dict[str, Any]] = _Kept(maxsize=256)
 
 
 def _peak_on_paths(

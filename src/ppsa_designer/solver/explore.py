@@ -186,6 +186,7 @@ def evaluate_chunk(
     """The rows of ``designs`` (sample indices ``start``, ``start + 1``, ...): the rows of
     :func:`evaluate_design`, with the Monte Carlo of every feasible design of the chunk run
     together (their variant curves in one physics call, their robots in one engine run)."""
+    _prefetch(designs, lamp_scale, calibration, model)
     rows = [_figures(d, lamp_scale, calibration, model) for d in designs]
     feas = [i for i, r in enumerate(rows) if r["feasible"]]
     if feas:
@@ -195,6 +196,35 @@ def evaluate_chunk(
         for i, p in zip(feas, probs):
             _set_reach(rows[i], p)
     return rows
+
+
+def _prefetch(designs: list[Design], lamp_scale: float, calibration: Calibration, model: str) -> None:
+    """Fill the prediction caches with what :func:`_figures` will ask of each design, found for all
+    of them together: the success radii (their sweeps in shared engine runs) and the film checks'
+    paths at FILM_CHECK_OFFSET_FRACTION of each radius (one recorded run). The same numbers as
+    one design at a time (sim.predict.success_radii, path_peak_flux_many); a design the model
+    rejects is left to :func:`_figures`, which says so in its row."""
+    from ppsa_designer.model.design import design_from_dict
+    from ppsa_designer.sim import predict
+    from ppsa_designer.solver.constraints import FILM_CHECK_OFFSET_FRACTION
+
+    ok = []
+    for d in designs:
+        try:
+            design_from_dict(d.to_dict())
+            predict.section_model(d, calibration, model)
+        except MODEL_ERRORS:
+            continue
+        ok.append(d)
+    radii = predict.success_radii(ok, calibration, lamp_scale, model, errors="nan")
+    reached = [(d, r) for d, r in zip(ok, radii) if math.isfinite(r)]
+    predict.path_peak_flux_many(
+        [d for d, _ in reached],
+        calibration,
+        lamp_scale,
+        model,
+        offsets=[FILM_CHECK_OFFSET_FRACTION * r for _, r in reached],
+    )
 
 
 def _figures(design: Design, lamp_scale: float, calibration: Calibration, model: str) -> dict[str, Any]:
@@ -261,6 +291,7 @@ def _reach(
 ) -> list[float | Exception]:
     """Reach probability at ``offset`` of each (feasible) design, REACH_SAMPLES robots seeded by its
     index, or the error the model raised for it."""
+    from ppsa_designer.sim import predict
     from ppsa_designer.solver import reach
     from ppsa_designer.solver.robustness import sensitivities, variants
 
@@ -273,12 +304,20 @@ def _reach(
         ok.append(d)
     sensitivities(ok, calibration, model)  # every design's variant curves in one physics call
     out: list[float | Exception] = []
-    for d, i in zip(designs, indices):
+    perts: dict[int, dict[str, Any]] = {}
+    for j, (d, i) in enumerate(zip(designs, indices)):
         try:
-            pert = reach.perturbations(d, calibration, model, REACH_SAMPLES, seed * 1_000_003 + i)
-            out.append(float(reach.hit_test_reached(d, offset, pert, calibration, model, lamp_scale).mean()))
+            perts[j] = reach.perturbations(d, calibration, model, REACH_SAMPLES, seed * 1_000_003 + i)
         except MODEL_ERRORS as exc:
             out.append(exc)
+            continue
+        out.append(math.nan)
+    # every design's robots in one engine run (the same hits as reach.hit_test_reached of each)
+    hits = predict.hit_test_reached_many(
+        [designs[j] for j in perts], offset, list(perts.values()), calibration, model, lamp_scale
+    )
+    for j, h in zip(perts, hits):
+        out[j] = float(h.mean())
     return out
 
 
