@@ -266,3 +266,23 @@ def test_response_time_properties():
 def test_errors_outside_range(call):
     with pytest.raises(InputError):
         call()
+
+
+def test_response_times_of_many_designs_in_one_call_are_each_designs_own():
+    # transient.response_time with DesignColumns (one flux per design) gives each design's own
+    # time bit for bit: what explore's shared call and the cached predictions rely on
+    from ppsa_designer.model.design import DesignColumns
+    from ppsa_designer.physics.transient import response_time
+
+    base = paper_design()
+    designs = [
+        base,
+        base.with_changes(film_thickness_m=98.6e-6, pouch_width_m=0.0359, absorber_diameter_m=0.0208),
+        base.with_changes(novec_volume_per_pouch_m3=0.3e-6),
+        base.with_changes(spine_diameter_m=0.05, pouch_length_m=0.058, ambient_temperature_k=299.0),
+    ]
+    q = np.array([591.0, 300.0, 1200.0, 150.0])
+    together = response_time(q, DesignColumns(designs, column=False))
+    alone = [float(response_time(qi, d)) for qi, d in zip(q, designs)]
+    assert together.tolist() == alone
+    assert len(set(alone)) == 4

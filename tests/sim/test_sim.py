@@ -141,3 +141,17 @@ def test_sun_tracking(model):
         h = res.heading[0]
         assert h @ u == pytest.approx(1.0, abs=1e-6)  # ends pointing at the sun
     assert tips[0] > 0.05 and tips[1] < -0.02  # east in the morning, west in the afternoon
+
+
+def test_cached_response_times_are_the_physics_times():
+    from ppsa_designer.model.design import paper_design
+    from ppsa_designer.physics.transient import response_time
+    from ppsa_designer.sim import predict
+
+    base = paper_design()
+    designs = [base, base.with_changes(pouch_width_m=0.03, absorber_diameter_m=0.025)]
+    predict._cached_response.cache_clear()
+    got = predict.response_times_at_flux(designs, [400.0, 250.0])
+    assert got == [float(response_time(400.0, designs[0])), float(response_time(250.0, designs[1]))]
+    assert predict.response_time_at_flux(designs[1], 250.0) == got[1]  # from the cache
+    assert len(predict._cached_response) == 2

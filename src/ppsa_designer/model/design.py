@@ -305,15 +305,17 @@ class DesignColumns:
     (the PPSA load and what it needs) are Design's own properties, applied to the columns.
     """
 
-    def __init__(self, designs: Sequence[Design]) -> None:
+    def __init__(self, designs: Sequence[Design], *, column: bool = True) -> None:
+        """``column``: fields of shape (n, 1), against a row of fluxes per design; False: shape (n,),
+        one value per design, for a call that takes one flux per design (transient.response_time)."""
         import numpy as np
 
         if not designs:
             raise ValueError("DesignColumns needs at least one design")
         self.designs = tuple(designs)
         for spec in FIELDS:
-            col = np.array([getattr(d, spec.name) for d in self.designs], dtype=float).reshape(-1, 1)
-            setattr(self, spec.name, col)
+            col = np.array([getattr(d, spec.name) for d in self.designs], dtype=float)
+            setattr(self, spec.name, col.reshape(-1, 1) if column else col)
 
     def __len__(self) -> int:
         return len(self.designs)

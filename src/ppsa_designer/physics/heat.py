@@ -170,7 +170,9 @@ def _grashof(Ts: Any, Ta: Any, L: Any) -> Any:
     k = AIR_CONDUCTIVITY_300K * (Tf / 300.0) ** AIR_CONDUCTIVITY_EXPONENT
     rho = ATMOSPHERIC_PRESSURE * AIR_MOLAR_MASS / (GAS_CONSTANT * Tf)
     nu = mu / rho
-    Gr = STANDARD_GRAVITY * np.abs(Ts - Ta) / Tf * L**3 / nu**2
+    # L * L * L, not L**3: a float's and an array's power differ in the last bit in ~5 % of cases, so a
+    # design's sizes are only multiplied (a design alone and among DesignColumns then agree bit for bit)
+    Gr = STANDARD_GRAVITY * np.abs(Ts - Ta) / Tf * (L * L * L) / nu**2
     return Gr, mu * AIR_SPECIFIC_HEAT / k, k
 
 
@@ -275,7 +277,8 @@ def face_area(design: Any) -> Any:
 
 def absorber_area(design: Any) -> Any:
     """Area of the absorber disc [m^2]: pi d^2 / 4."""
-    return math.pi * design.absorber_diameter_m**2 / 4.0
+    d = design.absorber_diameter_m
+    return math.pi * (d * d) / 4.0  # (d * d: see _grashof)
 
 
 def resolve_ambient(design: Any, ambient_temperature: Any) -> Any:

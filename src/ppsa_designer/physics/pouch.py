@@ -151,8 +151,13 @@ def resolve_correction(correction: Any = None) -> dict[str, float]:
 
 def blocked_force_angle(design: Any, correction: Any = None) -> float:
     """theta_0 for the design's film [rad]: the fitted value times (t / 50.8 um)^3."""
-    c = resolve_correction(correction)
-    return float(c["blocked_force_angle"] * (design.film_thickness_m / REFERENCE_FILM_THICKNESS) ** 3)
+    return float(blocked_angle(design, resolve_correction(correction)))
+
+
+def blocked_angle(design: Any, c: Any) -> Any:
+    """theta_0 [rad] for resolved correction constants ``c`` (a float, or an array for DesignColumns)."""
+    r = design.film_thickness_m / REFERENCE_FILM_THICKNESS
+    return c["blocked_force_angle"] * (r * r * r)  # (not r**3: heat._grashof says why)
 
 
 # ---- ideal geometry ------------------------------------------------------------------------------
@@ -216,7 +221,8 @@ def chamber_volume(theta: Any, w: Any, l: Any) -> Any:
     small = th < 1e-3
     safe = np.where(small, 1.0, th)
     # theta - sin cos = 2 theta^3/3 - ... -> V ~ w l^2 theta / 3 for small theta
-    return np.where(small, w * l**2 * th / 3.0, w * l**2 * (safe - np.sin(safe) * np.cos(safe)) / (2.0 * safe**2))
+    l2 = l * l  # (not l**2: heat._grashof says why)
+    return np.where(small, w * l2 * th / 3.0, w * l2 * (safe - np.sin(safe) * np.cos(safe)) / (2.0 * safe**2))
 
 
 def pouch_volume(theta: Any, pouch_width: Any, pouch_length: Any) -> Any:
@@ -278,7 +284,7 @@ def solve_arc_angle(T: Any, p_gauge: Any, F: Any, design: Any, c: Any, fill: Any
     """
     w, l = design.pouch_width_m, design.pouch_length_m
     eta = c["force_efficiency"]
-    th0 = c["blocked_force_angle"] * (design.film_thickness_m / REFERENCE_FILM_THICKNESS) ** 3
+    th0 = blocked_angle(design, c)
     fill_mass = design.novec_volume_per_pouch_m3 * NOVEC7000_LIQUID_DENSITY
     th_cap = _cap_angle(c["contraction_max"])
     p = np.maximum(np.asarray(p_gauge, dtype=float), 0.0)
@@ -475,7 +481,7 @@ def predict_force(temperature: Any, contraction: Any, design: Any, correction: A
             "temperature", T.flat[0].item(), f"must be a finite temperature >= {fluid.SATURATION_FIT['Tmin']:g} K"
         )
     th = _theta_of_eps(g)
-    th0 = c["blocked_force_angle"] * (design.film_thickness_m / REFERENCE_FILM_THICKNESS) ** 3
+    th0 = blocked_angle(design, c)
     p = _available_pressure(T, th, design)
     w, l = design.pouch_width_m, design.pouch_length_m
     denom = th + th0
@@ -519,6 +525,7 @@ __all__ = [
     "MECHANICAL_CORRECTION_NAMES",
     "REFERENCE_FILM_THICKNESS",
     "angle_of_contraction",
+    "blocked_angle",
     "blocked_force_angle",
     "bulge_half_thickness",
     "chamber_volume",

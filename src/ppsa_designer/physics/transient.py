@@ -197,11 +197,19 @@ def response_time(
     net = face_area(design) * (q_abs[None, :] - heat_losses(Tm, Ta[None, :], design, backing)[0])
     dT = (T_end - Ta) / steps
     with np.errstate(divide="ignore", invalid="ignore"):  # net = 0 only where nothing contracts
-        sensible = np.sum(pouch_heat_capacity(design) / net, axis=0) * dT
+        sensible = _sum_steps(pouch_heat_capacity(design) / net) * dT
         if latent:
             m = vapour_mass(Te, design, F, correction)
-            lat = np.sum(latent_heat_unchecked(Tm) * np.diff(m, axis=0) / net, axis=0)
+            lat = _sum_steps(latent_heat_unchecked(Tm) * np.diff(m, axis=0) / net)
         else:
             lat = 0.0
         t = np.where(g_ss > 1e-9, sensible + lat, np.inf)
     return as_output(t.reshape(shape))
+
+
+def _sum_steps(x: Any) -> Any:
+    """Sum over the quadrature's steps (axis 0) of each point, each point's steps summed as one
+    contiguous row (numpy's pairwise sum), so a point's time does not depend on how many points
+    share the call (numpy sums a column of a wide array in another order)."""
+    x = np.broadcast_to(x, np.broadcast(x, np.empty((1, 1))).shape)
+    return np.ascontiguousarray(np.moveaxis(x, 0, -1)).sum(axis=-1)

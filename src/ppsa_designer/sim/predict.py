@@ -755,10 +755,70 @@ def response_time(
 
     cal = calibration or IDENTITY
     q = flux_at_distance(distance_m, cal, lamp_scale)
+    if np.ndim(q) == 0:
+        return response_time_at_flux(design, float(q), ambient_temperature) * cal.response_time_scale
     out: FloatArray = (
         np.asarray(pouch_response_time(q, design, ambient_temperature), dtype=float) * cal.response_time_scale
     )
-    return float(out) if out.ndim == 0 else out
+    return out
+
+
+#: A pouch response time's cache key: (design, flux [W/m^2], ambient key, pouch correction JSON)
+_ResponseKey: TypeAlias = tuple[Design, float, float | None, str]
+#: Response times of the designs seen last (512: two fluxes for each of the radius cache's 256)
+_cached_response: _Kept[_ResponseKey, float] = _Kept(maxsize=512)
+
+
+def _response_key(
+    design: Design, flux: float, ambient_temperature: float | None, correction: Mapping[str, float] | None
+) -> _ResponseKey:
+    import json
+
+    corr = json.dumps(dict(correction), sort_keys=True) if correction else ""
+    return (design, float(flux), _ambient_key(design, ambient_temperature), corr)
+
+
+def response_time_at_flux(
+    design: Design,
+    flux_w_m2: float,
+    ambient_temperature: float | None = None,
+    correction: Mapping[str, float] | None = None,
+) -> float:
+    """physics.transient.response_time [s] of one pouch at ``flux_w_m2`` [W/m^2] (no calibration
+    scale), cached: the constraints, the reports and explore ask for the same designs' times."""
+    return response_times_at_flux([design], [flux_w_m2], ambient_temperature, correction)[0]
+
+
+def response_times_at_flux(
+    designs: Sequence[Design],
+    fluxes: Sequence[float],
+    ambient_temperature: float | None = None,
+    correction: Mapping[str, float] | None = None,
+) -> list[float]:
+    """:func:`response_time_at_flux` of each design at its flux, the ones not cached in one physics
+    call for all (model.design.DesignColumns): the same floats as one at a time."""
+    from ppsa_designer.model.design import DesignColumns
+    from ppsa_designer.physics.transient import response_time as pouch_response_time
+
+    if len(fluxes) != len(designs):
+        raise InputError("fluxes", fluxes, f"must be one flux per design ({len(designs)})")
+    keys = [_response_key(d, q, ambient_temperature, correction) for d, q in zip(designs, fluxes)]
+    found = {k: v for k in keys if (v := _cached_response.get(k)) is not None}
+    missing = list(dict.fromkeys(k for k in keys if k not in found))
+    if missing:
+        corr = dict(correction) if correction else None
+        q = np.array([k[1] for k in missing])
+        if len(missing) == 1:
+            times = np.atleast_1d(
+                np.asarray(pouch_response_time(q[0], missing[0][0], ambient_temperature, correction=corr))
+            )
+        else:
+            cols = DesignColumns([k[0] for k in missing], column=False)
+            times = np.asarray(pouch_response_time(q, cols, ambient_temperature, correction=corr), dtype=float)
+        for k, t in zip(missing, times):
+            found[k] = float(t)
+            _cached_response.put(k, float(t))
+    return [found[k] for k in keys]
 
 
 def preview_pose(
@@ -963,6 +1023,8 @@ __all__ = [
     "preview_pose",
     "quality_check_distance",
     "response_time",
+    "response_time_at_flux",
+    "response_times_at_flux",
     "saturation_curvature",
     "saturation_curvature_paper_circle",
     "section_model",

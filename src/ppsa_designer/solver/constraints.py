@@ -274,12 +274,11 @@ def _response_constraint(
     design: Design, Ta: float, growth_speed: float, calibration: Calibration, model: str, radius_hit: float
 ) -> Constraint:
     """The length grown during one pouch response against the lit stretch of the hit-test path."""
-    from ppsa_designer.physics import transient
     from ppsa_designer.sim import predict
 
     corr = dict(calibration.pouch_correction) or None
     q_work = predict.plateau_flux(design, calibration, model, Ta)
-    tau = float(transient.response_time(q_work, design, Ta, correction=corr)) * calibration.response_time_scale
+    tau = predict.response_time_at_flux(design, q_work, Ta, corr) * calibration.response_time_scale
     lit = lit_length(RESPONSE_OFFSET_FRACTION * radius_hit, predict.lamp_profile(calibration))
     return make_constraint(
         "response_vs_growth",

@@ -200,9 +200,10 @@ def evaluate_chunk(
 
 def _prefetch(designs: list[Design], lamp_scale: float, calibration: Calibration, model: str) -> None:
     """Fill the prediction caches with what :func:`_figures` will ask of each design, found for all
-    of them together: the success radii (their sweeps in shared engine runs) and the film checks'
-    paths at FILM_CHECK_OFFSET_FRACTION of each radius (one recorded run). The same numbers as
-    one design at a time (sim.predict.success_radii, path_peak_flux_many); a design the model
+    of them together: the success radii (their sweeps in shared engine runs), the film checks'
+    paths at FILM_CHECK_OFFSET_FRACTION of each radius (one recorded run) and the response times
+    (one physics call). The same numbers as
+    one design at a time (sim.predict.success_radii, path_peak_flux_many, response_times_at_flux); a design the model
     rejects is left to :func:`_figures`, which says so in its row."""
     from ppsa_designer.model.design import design_from_dict
     from ppsa_designer.sim import predict
@@ -225,6 +226,22 @@ def _prefetch(designs: list[Design], lamp_scale: float, calibration: Calibration
         model,
         offsets=[FILM_CHECK_OFFSET_FRACTION * r for _, r in reached],
     )
+    # the response times: the row's at the quality-check distance, the constraint's at the plateau flux
+    rows: list[tuple[Design, float]] = []
+    works: list[tuple[Design, float]] = []
+    for d in ok:
+        try:
+            works.append((d, predict.plateau_flux(d, calibration, model)))
+            dq = predict.quality_check_distance(d, calibration, model)
+            rows.append((d, float(predict.flux_at_distance(dq, calibration, lamp_scale))))
+        except MODEL_ERRORS:
+            continue
+    corr = dict(calibration.pouch_correction) or None
+    for pairs, c in ((rows, None), (works, corr)):
+        try:
+            predict.response_times_at_flux([d for d, _ in pairs], [q for _, q in pairs], None, c)
+        except MODEL_ERRORS:
+            pass  # one of them is outside the model: each design asks again alone, and its row says so
 
 
 def _figures(design: Design, lamp_scale: float, calibration: Calibration, model: str) -> dict[str, Any]:
