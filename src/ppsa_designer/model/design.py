@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -278,10 +278,11 @@ class Design:
 
     def to_dict(self) -> dict[str, Any]:
         """The design as a design-file dictionary (schema first, fields in file order)."""
-        raw = asdict(self)
-        out: dict[str, Any] = {"schema": SCHEMA, "name": raw.pop("name")}
+        # (getattr, not dataclasses.asdict: the fields are plain numbers, and asdict's deep copy
+        # was a tenth of explore's time)
+        out: dict[str, Any] = {"schema": SCHEMA, "name": self.name}
         for spec in FIELDS:
-            out[spec.name] = raw[spec.name]
+            out[spec.name] = getattr(self, spec.name)
         return out
 
     def to_json(self) -> str:

@@ -182,6 +182,24 @@ def _theta_of_eps(eps: Any) -> Any:
     return np.where(eps <= 0.0, 0.0, th)
 
 
+#: The last contraction grid whose angles were found, and the angles (every section model asks for
+#: the same grid's bulge, model.section.GAMMA_GRID, with its own pitch; the angles do not depend on it).
+_LAST_ANGLES: list[tuple[Any, Any]] = []
+
+
+def _angles_of(g: Any) -> Any:
+    """:func:`_theta_of_eps` of ``g``, kept for the last grid of more than 100 contractions."""
+    if g.size <= 100:
+        return _theta_of_eps(g)
+    for grid, th in _LAST_ANGLES:
+        if grid.shape == g.shape and np.array_equal(grid, g):
+            return th
+    th = _theta_of_eps(g)
+    th.setflags(write=False)
+    _LAST_ANGLES[:] = [(g.copy(), th)]
+    return th
+
+
 def _check_contraction(contraction: Any, high: Any = IDEAL_MAX_CONTRACTION) -> Any:
     g = np.asarray(contraction, dtype=float)
     bad = ~np.isfinite(g) | (g < 0) | (g > high + 1e-12)
@@ -266,7 +284,7 @@ def bulge_half_thickness(contraction: Any, pouch_length: Any) -> Any:
     """
     g = _check_contraction(contraction)
     l = _check_positive("pouch_length", pouch_length, "m")
-    th = _theta_of_eps(g)
+    th = _angles_of(g)
     small = th < 1e-6
     s = np.where(small, 1.0, np.sin(th))
     R = l * (1.0 - g) / (2.0 * s)
