@@ -67,7 +67,7 @@ def _sampled_designs(n, seed):
 
 
 def test_curve_summaries_equal_the_full_tables():
-    # the Monte Carlo's shortcut (141 physics points per design) gives the table's numbers exactly
+    # the Monte Carlo's shortcut (95 physics points per design) gives the table's numbers exactly
     from ppsa_designer.model.section import build_section_model, curve_summaries
 
     designs = _sampled_designs(40, 11)

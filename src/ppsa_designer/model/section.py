@@ -273,11 +273,11 @@ class CurveSummary:
     saturation_curvature: float  # [1/m] (SectionModel.saturation_curvature)
 
 
-#: :func:`curve_summaries` evaluates every SUMMARY_STRIDE-th point of FLUX_GRID (126 of 2001, the
-#: last included), then the 15 grid points of the cell where half the plateau is first reached:
-#: 141 physics evaluations per design instead of 2001 (16 balances the two passes: sqrt(2000) ~ 45
-#: would cost about the same, 16 keeps the first pass's cell inside the curve's rise).
-SUMMARY_STRIDE = 16
+#: :func:`curve_summaries` evaluates every SUMMARY_STRIDE-th point of FLUX_GRID and its last (64 of
+#: 2001), then the 31 grid points of the cell where half the plateau is first reached: 95 physics
+#: evaluations per design instead of 2001 (a stride s costs about 2000 / s + s points, least near
+#: s = 45; 32 is within 6 % of that).
+SUMMARY_STRIDE = 32
 
 
 def curve_summaries(
@@ -303,19 +303,23 @@ def curve_summaries(
     cols = DesignColumns(designs)
     corr = dict(calibration.pouch_correction) or None
     top = GAMMA_GRID[-1]
-    idx = np.arange(0, len(FLUX_GRID), SUMMARY_STRIDE)
+    last = len(FLUX_GRID) - 1
+    idx = np.unique(np.append(np.arange(0, last, SUMMARY_STRIDE), last))  # the last flux is the plateau's
     coarse = np.clip(contraction_vs_flux(FLUX_GRID[idx], cols, correction=corr), 0.0, top)
     plateau = coarse.max(axis=1)
     half = 0.5 * plateau
     first = np.argmax(coarse >= half[:, None], axis=1)  # coarse index of the first point at or above half
-    # the grid points of the cell before it (for a curve reached at the first point: none needed)
-    cell = np.maximum(first - 1, 0)[:, None] * SUMMARY_STRIDE + np.arange(1, SUMMARY_STRIDE)[None, :]
+    # the grid points inside the cell before it (a curve at half from the first point needs none:
+    # its cell's points are evaluated and ignored); the last cell is shorter, its points repeat
+    start = idx[np.maximum(first - 1, 0)]
+    stop = idx[np.maximum(first, 1)]
+    cell = np.minimum(start[:, None] + np.arange(1, SUMMARY_STRIDE)[None, :], (stop - 1)[:, None])
     fine = np.clip(contraction_vs_flux(FLUX_GRID[cell], cols, correction=corr), 0.0, top)
     out = []
     for j, d in enumerate(designs):
-        flux = np.concatenate((FLUX_GRID[idx], FLUX_GRID[cell[j]]))
-        gamma = np.concatenate((coarse[j], fine[j]))
-        order = np.argsort(flux, kind="stable")
+        where, keep = np.unique(np.concatenate((idx, cell[j])), return_index=True)  # grid order, once each
+        flux = FLUX_GRID[where]
+        gamma = np.concatenate((coarse[j], fine[j]))[keep]
         g_max = float(max(plateau[j], fine[j].max()))
         h = 0.5 * g_max
         bend = _BendOnly(
@@ -325,9 +329,7 @@ def curve_summaries(
             calibration.curvature_gain,
             UniformTable(GAMMA_GRID, bulge_half_thickness(GAMMA_GRID, d.pouch_length_m)),
         )
-        out.append(
-            CurveSummary(g_max, half_max_flux(flux[order], gamma[order], h), float(_curvature(bend, g_max, 0.0)))
-        )
+        out.append(CurveSummary(g_max, half_max_flux(flux, gamma, h), float(_curvature(bend, g_max, 0.0))))
     return out
 
 
