@@ -72,7 +72,13 @@ class Calibration:
         return out
 
     def to_json(self) -> str:
-        return json.dumps(self.to_dict(), indent=2, sort_keys=False) + "\n"
+        """The calibration file's text; kept after the first call (a calibration is frozen, and its
+        text is the key of the prediction caches, asked for at every prediction)."""
+        text: str | None = self.__dict__.get("_json")
+        if text is None:
+            text = json.dumps(self.to_dict(), indent=2, sort_keys=False) + "\n"
+            object.__setattr__(self, "_json", text)
+        return text
 
 
 IDENTITY = Calibration()
