@@ -96,6 +96,7 @@ def film_constraints(
     correction: dict[str, float] | None = None,
     contraction: float,
     where: str,
+    temperature: float | None = None,
 ) -> list[Constraint]:
     """Film stress, pouch pressure and seal load of a lit pouch at ``flux`` [W/m^2] (paper scale).
 
@@ -105,12 +106,17 @@ def film_constraints(
     settles in there). Membrane stress p R / t against PET's tensile strength at that temperature
     / FILM_SAFETY_FACTOR; the same allowable as a pressure (sigma t / R) and, seals taken as strong
     as the film (no seal-strength data for impulse-sealed Mylar), as a seal line load p R [N/m]
-    against sigma t. ``where`` says where on the path the flux is met.
+    against sigma t. ``where`` says where on the path the flux is met; ``temperature`` [K] is that
+    steady temperature if the caller has it.
     """
     from ppsa_designer.physics import fluid, heat
     from ppsa_designer.physics.pouch import angle_of_contraction
 
-    t_hot = float(heat.pouch_steady_temperature(flux, design, ambient_temperature, correction=correction))
+    t_hot = (
+        float(heat.pouch_steady_temperature(flux, design, ambient_temperature, correction=correction))
+        if temperature is None
+        else float(temperature)
+    )
     m_fill = float(fluid.novec_mass(design.novec_volume_per_pouch_m3))
     p_hot = float(fluid.pouch_gauge_pressure(t_hot, m_fill, pouch_max_volume(design)))
     theta = float(angle_of_contraction(min(max(contraction, 1e-6), 0.36)))
@@ -251,8 +257,10 @@ def _hot_spot_constraints(
     )
     q_hot = peak["flux_w_m2"]
     gamma_hot = float(predict.contraction_at_flux(design, q_hot, calibration, model, Ta))
-    out = film_constraints(design, q_hot, Ta, correction=corr, contraction=gamma_hot, where=peak["where"])
     t_hot = float(heat.pouch_steady_temperature(q_hot, design, Ta, correction=corr))
+    out = film_constraints(
+        design, q_hot, Ta, correction=corr, contraction=gamma_hot, where=peak["where"], temperature=t_hot
+    )
     m_fill = float(fluid.novec_mass(design.novec_volume_per_pouch_m3))
     v_max = pouch_max_volume(design)
     need = float(fluid.vapour_mass_needed(v_max, t_hot))
