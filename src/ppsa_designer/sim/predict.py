@@ -23,7 +23,7 @@ from ppsa_designer.constants import PAPER_FLUX_FIT, ZERO_CELSIUS
 from ppsa_designer.errors import InputError
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import Design
-from ppsa_designer.model.section import SectionModel, build_section_model
+from ppsa_designer.model.section import MODELS, SectionModel, build_section_model
 from ppsa_designer.physics.light import PAPER_IR, LampProfile, flux_on_axis
 from ppsa_designer.types import ArrayLike, BoolArray, FloatArray, FloatLike
 
@@ -865,11 +865,19 @@ def plateau_flux(
     (~250 W/m^2, paper Sec. Interpretation) scaled by the flux this design needs to saturate
     (99 % of its largest contraction) relative to the paper's robot under the same model."""
     from ppsa_designer.constants import PAPER_PLATEAU_FLUX
-    from ppsa_designer.model.design import paper_design
 
     own = _saturation_flux(section_model(design, calibration, model, ambient_temperature))
-    ref = _saturation_flux(section_model(paper_design(), None, model))
+    ref = _paper_saturation_flux(model)
     return PAPER_PLATEAU_FLUX * own / ref if ref > 0 else PAPER_PLATEAU_FLUX
+
+
+@lru_cache(maxsize=len(MODELS))
+def _paper_saturation_flux(model: str) -> float:
+    """:func:`_saturation_flux` of the paper's robot (kept apart from the section-model cache, which a
+    long run of other designs would empty of it)."""
+    from ppsa_designer.model.design import paper_design
+
+    return _saturation_flux(section_model(paper_design(), None, model))
 
 
 def quality_check_distance(design: Design, calibration: Calibration | None = None, model: str = DEFAULT_MODEL) -> float:

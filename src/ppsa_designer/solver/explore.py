@@ -34,8 +34,10 @@ from ppsa_designer.solver.optimise import VARIABLE, VARIABLES, Problem, film_are
 REACH_SAMPLES = 200
 DEFAULT_SAMPLES = 1024
 MAX_SAMPLES = 1_000_000
-#: Designs per task sent to a worker (amortises process start-up and scheduling).
-CHUNK = 64
+#: Designs per task sent to a worker: they share engine runs and physics calls (evaluate_chunk).
+#: 128 measured 11.0 ms per design on one core against 12.2 for 64 and 11.0 for 256 (1024 sampled
+#: designs; benchmarks/bench_design.py); within the prediction caches' 256 designs.
+CHUNK = 128
 COLUMNS = [f.name for f in FIELDS] + [
     "feasible",
     "binding",

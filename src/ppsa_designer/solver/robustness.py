@@ -77,10 +77,10 @@ def variants(design: Design) -> list[Design]:
     )
 
 
-#: Variant curves of the designs seen last, by (design, calibration JSON, model); 64 entries: the
-#: designs one optimiser run sends through the Monte Carlo, and one chunk of explore.
+#: Variant curves of the designs seen last, by (design, calibration JSON, model); 128 entries: more
+#: than the designs one optimiser run sends through the Monte Carlo, and one chunk of explore.
 _SENSITIVITY_CACHE: OrderedDict[tuple[Design, str, str], tuple[CurveSummary, ...]] = OrderedDict()
-SENSITIVITY_CACHE_SIZE = 64
+SENSITIVITY_CACHE_SIZE = 128
 
 
 def sensitivities(designs: Sequence[Design], calibration: Calibration, model: str) -> list[tuple[CurveSummary, ...]]:
