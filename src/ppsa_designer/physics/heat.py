@@ -403,11 +403,22 @@ def steady_temperature(q_abs: Any, Ta: Any, design: Any, backing: Any) -> Any:
         T = T - (12.0 * (T - Ta) + e_sigma * (T**4 - Ta**4) - q_abs) / (12.0 + 4.0 * e_sigma * T**3)
     T = np.maximum(T, Ta)
     # each point stops at its own first step under 1e-6 K, so its result does not depend on the
-    # other points of the array (a batch of designs gives each design what it gets alone)
+    # other points of the array (a batch of designs gives each design what it gets alone). After
+    # the first step the slope is the secant through the last two iterates (superlinear: the
+    # approximate derivative alone converges linearly, ~30 x per step, from starts up to 20 K off),
+    # the approximate derivative where the last step did not move the point.
     active = np.ones(T.shape, dtype=bool)
+    T_last = q_last = None
     for _ in range(40):
         q, dq = heat_losses(T, Ta, design, backing)
-        step = (q - q_abs) / dq
+        slope = dq
+        if T_last is not None and q_last is not None:
+            moved = T != T_last
+            with np.errstate(divide="ignore", invalid="ignore"):
+                secant = (q - q_last) / np.where(moved, T - T_last, 1.0)
+            slope = np.where(moved & (secant > 0), secant, dq)
+        step = (q - q_abs) / slope
+        T_last, q_last = T, q
         T = np.where(active, np.maximum(T - step, Ta), T)
         active &= ~(np.abs(step) < 1e-6)
         if not active.any():
