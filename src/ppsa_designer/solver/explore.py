@@ -312,16 +312,12 @@ def _reach(
     index, or the error the model raised for it."""
     from ppsa_designer.sim import predict
     from ppsa_designer.solver import reach
-    from ppsa_designer.solver.robustness import sensitivities, variants
+    from ppsa_designer.solver.robustness import warm_sensitivities
 
-    ok = []
-    for d in designs:
-        try:
-            variants(d)
-        except MODEL_ERRORS:
-            continue  # its own perturbations below raise again, and its row says so
-        ok.append(d)
-    sensitivities(ok, calibration, model)  # every design's variant curves in one physics call
+    try:
+        warm_sensitivities(designs, calibration, model)  # every design's variant curves in one physics call
+    except MODEL_ERRORS:
+        pass  # a variant outside the model: each design's own call below finds which, and its row says so
     out: list[float | Exception] = []
     perts: dict[int, dict[str, Any]] = {}
     for j, (d, i) in enumerate(zip(designs, indices)):

@@ -86,27 +86,46 @@ SENSITIVITY_CACHE_SIZE = 128
 def sensitivities(designs: Sequence[Design], calibration: Calibration, model: str) -> list[tuple[CurveSummary, ...]]:
     """Each design's 20 variant curves (:func:`variants`: 9 rooms, 9 fills, 2 pitches), computed in
     one physics run for every design not seen lately (model.section.curve_summaries)."""
+    found = _sensitivities(designs, calibration, model, skip_invalid=False)
+    return [found[d] for d in designs]
+
+
+def warm_sensitivities(designs: Sequence[Design], calibration: Calibration, model: str) -> None:
+    """:func:`sensitivities` of the designs whose variants are valid designs, kept for the calls
+    that follow (explore's chunk); a design with an invalid variant is left for its own call to
+    raise."""
+    _sensitivities(designs, calibration, model, skip_invalid=True)
+
+
+def _sensitivities(
+    designs: Sequence[Design], calibration: Calibration, model: str, *, skip_invalid: bool
+) -> dict[Design, tuple[CurveSummary, ...]]:
+    from ppsa_designer.errors import InputError
+
     cal = calibration.to_json()
     found: dict[Design, tuple[CurveSummary, ...]] = {}
-    todo = []
+    todo: list[tuple[Design, list[Design]]] = []
     for d in dict.fromkeys(designs):
         hit = _SENSITIVITY_CACHE.get((d, cal, model))
-        if hit is None:
-            todo.append(d)
-        else:
+        if hit is not None:
             found[d] = hit
             _SENSITIVITY_CACHE.move_to_end((d, cal, model))
+            continue
+        try:
+            todo.append((d, variants(d)))
+        except InputError:
+            if not skip_invalid:
+                raise
     if todo:
-        per = [variants(d) for d in todo]
-        flat = curve_summaries([v for vs in per for v in vs], calibration, model)
+        flat = curve_summaries([v for _, vs in todo for v in vs], calibration, model)
         k = 0
-        for d, vs in zip(todo, per):
+        for d, vs in todo:
             found[d] = tuple(flat[k : k + len(vs)])
             k += len(vs)
             _SENSITIVITY_CACHE[(d, cal, model)] = found[d]
         while len(_SENSITIVITY_CACHE) > SENSITIVITY_CACHE_SIZE:
             _SENSITIVITY_CACHE.popitem(last=False)
-    return [found[d] for d in designs]
+    return found
 
 
 def perturbations(
@@ -244,4 +263,5 @@ __all__ = [
     "robustness",
     "sensitivities",
     "variants",
+    "warm_sensitivities",
 ]
