@@ -8,7 +8,8 @@ plain `ppsa-design design` asks; the paper's bracket middle, 0.665 m, is beyond 
 about 0.62 m) at the default confidence 0.9,
 in this process after one warm-up design for another target (imports loaded, the target's section
 models not cached), default config (2 starts). Explore: the library's `explore` on every local core,
-N samples (default 10000; the README states N). The ratio lines compare with the asked limits.
+N samples (default 10000, the asked figure), in chunks of explore.CHUNK designs that share engine
+runs and physics calls. The ratio lines compare with the asked limits.
 """
 
 from __future__ import annotations
