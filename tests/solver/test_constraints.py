@@ -96,3 +96,42 @@ def test_target_constraints():
     assert rep["feasible"]
     rep = check_design(paper_design(), Target("curvature", 500.0))
     assert not rep["feasible"]
+
+
+def _clear_prediction_caches():
+    from ppsa_designer.sim import predict
+
+    for cache in (
+        predict._cached_model,
+        predict._cached_success_radius,
+        predict._cached_peak,
+        predict._cached_response,
+    ):
+        cache.cache_clear()
+
+
+@pytest.mark.parametrize("lamp_scale", [1.0, 1.3])
+def test_warmed_constraints_are_the_cold_ones(lamp_scale):
+    # warm_design_constraints finds many designs' radii, paths and response times together; the
+    # constraints that follow are those of one design at a time, to the last bit
+    from ppsa_designer.solver.constraints import warm_design_constraints
+    from ppsa_designer.solver.explore import sample_designs
+    from ppsa_designer.solver.optimise import load_problem
+
+    designs = [paper_design()] + sample_designs(load_problem(None), 12, 2)
+    _clear_prediction_caches()
+    cold = []
+    for d in designs:
+        try:
+            cold.append(design_constraints(d, lamp_scale=lamp_scale))
+        except Exception as exc:  # a design the model rejects raises the same after warming
+            cold.append(type(exc))
+    _clear_prediction_caches()
+    warm_design_constraints(designs, lamp_scale=lamp_scale)
+    for d, c in zip(designs, cold):
+        try:
+            got = design_constraints(d, lamp_scale=lamp_scale)
+        except Exception as exc:
+            got = type(exc)
+        assert got == c
+    assert sum(isinstance(c, list) for c in cold) >= 5

@@ -8,10 +8,12 @@ design back-solve maximises nothing here; it uses them to refuse (solve.py) and 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import TYPE_CHECKING, Any
 
 from ppsa_designer.constants import EVERSION_PRESSURE_RANGE, LDPE_YIELD_STRESS, NOVEC7000_BOILING_POINT, ZERO_CELSIUS
+from ppsa_designer.errors import InputError
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import Design
 from ppsa_designer.physics.spine import hoop_stress
@@ -237,6 +239,66 @@ def design_constraints(
     return out
 
 
+#: What the model raises for a design it cannot evaluate (explore's row says "model: ...").
+MODEL_ERRORS = (InputError, ValueError, ZeroDivisionError, FloatingPointError)
+
+
+def warm_design_constraints(
+    designs: Sequence[Design],
+    *,
+    lamp_scale: float = 1.0,
+    calibration: Calibration = IDENTITY,
+    model: str = "physics",
+) -> None:
+    """Fill the prediction caches with what :func:`design_constraints` (no scene, each design's own
+    room) and a design's quality-check response time ask of each design, found for all of them
+    together: the success radii (their sweeps in shared engine runs), the film checks' paths at
+    FILM_CHECK_OFFSET_FRACTION of each radius (one recorded run) and the response times (one physics
+    call). The same numbers as one design at a time (sim.predict.success_radii, path_peak_flux_many,
+    response_times_at_flux), so what follows is the one-design code's result; a design the model
+    rejects is left to that code, which raises for it as before. Used by explore's chunks and the
+    optimiser's finite differences."""
+    from ppsa_designer.model.design import design_from_dict
+    from ppsa_designer.sim import predict
+
+    ok = []
+    for d in designs:
+        try:
+            design_from_dict(d.to_dict())
+            predict.section_model(d, calibration, model)
+        except MODEL_ERRORS:
+            continue
+        ok.append(d)
+    if not ok:
+        return
+    radii = predict.success_radii(ok, calibration, lamp_scale, model, errors="nan")
+    reached = [(d, r) for d, r in zip(ok, radii) if math.isfinite(r)]
+    predict.path_peak_flux_many(
+        [d for d, _ in reached],
+        calibration,
+        lamp_scale,
+        model,
+        offsets=[FILM_CHECK_OFFSET_FRACTION * r for _, r in reached],
+    )
+    # the response times: at the quality-check distance (explore's row, the fastest_response
+    # objective) and at the plateau flux (the response constraint)
+    checks: list[tuple[Design, float]] = []
+    works: list[tuple[Design, float]] = []
+    for d in ok:
+        try:
+            works.append((d, predict.plateau_flux(d, calibration, model)))
+            dq = predict.quality_check_distance(d, calibration, model)
+            checks.append((d, float(predict.flux_at_distance(dq, calibration, lamp_scale))))
+        except MODEL_ERRORS:
+            continue
+    corr = dict(calibration.pouch_correction) or None
+    for pairs, cc in ((checks, None), (works, corr)):
+        try:
+            predict.response_times_at_flux([d for d, _ in pairs], [q for _, q in pairs], None, cc)
+        except MODEL_ERRORS:
+            pass  # one of them is outside the model: each design asks again alone
+
+
 def _hot_spot_constraints(
     design: Design,
     Ta: float,
@@ -332,6 +394,7 @@ def binding(constraints: list[Constraint]) -> Constraint | None:
 
 __all__ = [
     "AMBIENT_MARGIN",
+    "MODEL_ERRORS",
     "Constraint",
     "DEFAULT_GROWTH_SPEED",
     "FILL_SAFETY_FACTOR",
@@ -347,4 +410,5 @@ __all__ = [
     "pet_strength",
     "pouch_max_volume",
     "target_constraint",
+    "warm_design_constraints",
 ]

@@ -27,6 +27,7 @@ import numpy as np
 from ppsa_designer.errors import InputError
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import FIELDS, Design
+from ppsa_designer.solver.constraints import MODEL_ERRORS, warm_design_constraints
 from ppsa_designer.solver.optimise import VARIABLE, VARIABLES, Problem, film_area, geometry_constraints, novec_total
 
 #: Monte Carlo samples per design for the reach probability (standard error <= 0.035; a map, not a
@@ -188,7 +189,7 @@ def evaluate_chunk(
     """The rows of ``designs`` (sample indices ``start``, ``start + 1``, ...): the rows of
     :func:`evaluate_design`, with the Monte Carlo of every feasible design of the chunk run
     together (their variant curves in one physics call, their robots in one engine run)."""
-    _prefetch(designs, lamp_scale, calibration, model)
+    warm_design_constraints(designs, lamp_scale=lamp_scale, calibration=calibration, model=model)
     rows = [_figures(d, lamp_scale, calibration, model) for d in designs]
     feas = [i for i, r in enumerate(rows) if r["feasible"]]
     if feas:
@@ -198,52 +199,6 @@ def evaluate_chunk(
         for i, p in zip(feas, probs):
             _set_reach(rows[i], p)
     return rows
-
-
-def _prefetch(designs: list[Design], lamp_scale: float, calibration: Calibration, model: str) -> None:
-    """Fill the prediction caches with what :func:`_figures` will ask of each design, found for all
-    of them together: the success radii (their sweeps in shared engine runs), the film checks'
-    paths at FILM_CHECK_OFFSET_FRACTION of each radius (one recorded run) and the response times
-    (one physics call). The same numbers as
-    one design at a time (sim.predict.success_radii, path_peak_flux_many, response_times_at_flux); a design the model
-    rejects is left to :func:`_figures`, which says so in its row."""
-    from ppsa_designer.model.design import design_from_dict
-    from ppsa_designer.sim import predict
-    from ppsa_designer.solver.constraints import FILM_CHECK_OFFSET_FRACTION
-
-    ok = []
-    for d in designs:
-        try:
-            design_from_dict(d.to_dict())
-            predict.section_model(d, calibration, model)
-        except MODEL_ERRORS:
-            continue
-        ok.append(d)
-    radii = predict.success_radii(ok, calibration, lamp_scale, model, errors="nan")
-    reached = [(d, r) for d, r in zip(ok, radii) if math.isfinite(r)]
-    predict.path_peak_flux_many(
-        [d for d, _ in reached],
-        calibration,
-        lamp_scale,
-        model,
-        offsets=[FILM_CHECK_OFFSET_FRACTION * r for _, r in reached],
-    )
-    # the response times: the row's at the quality-check distance, the constraint's at the plateau flux
-    rows: list[tuple[Design, float]] = []
-    works: list[tuple[Design, float]] = []
-    for d in ok:
-        try:
-            works.append((d, predict.plateau_flux(d, calibration, model)))
-            dq = predict.quality_check_distance(d, calibration, model)
-            rows.append((d, float(predict.flux_at_distance(dq, calibration, lamp_scale))))
-        except MODEL_ERRORS:
-            continue
-    corr = dict(calibration.pouch_correction) or None
-    for pairs, c in ((rows, None), (works, corr)):
-        try:
-            predict.response_times_at_flux([d for d, _ in pairs], [q for _, q in pairs], None, c)
-        except MODEL_ERRORS:
-            pass  # one of them is outside the model: each design asks again alone, and its row says so
 
 
 def _figures(design: Design, lamp_scale: float, calibration: Calibration, model: str) -> dict[str, Any]:
@@ -293,10 +248,6 @@ def _figures(design: Design, lamp_scale: float, calibration: Calibration, model:
         row["feasible"] = False
         row["binding"] = row["binding"] or f"model: {type(exc).__name__}"
     return row
-
-
-#: What the model raises for a design it cannot evaluate (such a row is infeasible, "model: ...").
-MODEL_ERRORS = (InputError, ValueError, ZeroDivisionError, FloatingPointError)
 
 
 def _reach(

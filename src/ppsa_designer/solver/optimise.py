@@ -595,6 +595,16 @@ class Evaluator:
             return -perf
         return -math.log(max(perf, 1e-9) / self.required)
 
+    def warm(self, designs: list[Design]) -> None:
+        """Find what :meth:`evaluate` will ask of the designs not yet evaluated for all of them
+        together (solver.constraints.warm_design_constraints: shared engine runs and physics calls,
+        the same numbers as one at a time)."""
+        from ppsa_designer.solver.constraints import warm_design_constraints
+
+        todo = [d for d in dict.fromkeys(designs) if d not in self.cache]
+        if len(todo) > 1:
+            warm_design_constraints(todo, lamp_scale=self.goal.lamp_scale, calibration=self.cal, model=self.model)
+
     def evaluate(self, d: Design) -> Evaluation:
         hit = self.cache.get(d)
         if hit is not None:
@@ -737,11 +747,15 @@ def _local(
         g0 = np.array([c.margin for c in e.constraints])
         G = np.zeros((len(g0), k))
         gf = np.zeros(k)
+        steps = []
         for i in range(k):
             h = FD_STEP if u[i] + FD_STEP <= 1.0 else -FD_STEP
             v = u.copy()
             v[i] += h
-            ei = ev.evaluate(ev.from_unit(v, ints))
+            steps.append((i, h, ev.from_unit(v, ints)))
+        ev.warm([d for _, _, d in steps])  # the k neighbours' engine runs and physics calls together
+        for i, h, di in steps:
+            ei = ev.evaluate(di)
             if not ei.ok:
                 continue
             G[:, i] = (np.array([c.margin for c in ei.constraints]) - g0) / h
