@@ -9,6 +9,12 @@ reach probability at the reference offset (the paper's success radius unless giv
 :data:`REACH_SAMPLES` samples seeded by the sample's index, so each row depends only on the seed
 and its index: the same seed gives the same table on one core, many, or a Dask cluster.
 
+Designs go to the workers in chunks of :data:`CHUNK` that share the work (:func:`evaluate_chunk`):
+their success radii, film-check paths and Monte Carlo robots grow in shared engine runs, their
+response times and variant curves come from shared physics calls; each row is still bit for bit
+what :func:`evaluate_design` gives the design alone (tests/solver/test_explore.py), so neither the
+chunk size nor the number of workers changes the table.
+
 Outputs: designs.csv (one row per sample: the design-file keys, ``feasible``, ``binding``, the
 figures), designs.parquet when pyarrow is installed, pareto_*.png, summary.html (self-contained:
 the plots inline, the best designs with their design files as downloads), manifest.json.
