@@ -21,6 +21,7 @@ radius), the probability at nearby offsets, and the offset reached with 90 % pro
 from __future__ import annotations
 
 import math
+import threading
 from collections import OrderedDict
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
@@ -81,6 +82,7 @@ def variants(design: Design) -> list[Design]:
 #: than the designs one optimiser run sends through the Monte Carlo, and one chunk of explore.
 _SENSITIVITY_CACHE: OrderedDict[tuple[Design, str, str], tuple[CurveSummary, ...]] = OrderedDict()
 SENSITIVITY_CACHE_SIZE = 128
+_SENSITIVITY_LOCK = threading.Lock()
 
 
 def sensitivities(designs: Sequence[Design], calibration: Calibration, model: str) -> list[tuple[CurveSummary, ...]]:
@@ -106,10 +108,12 @@ def _sensitivities(
     found: dict[Design, tuple[CurveSummary, ...]] = {}
     todo: list[tuple[Design, list[Design]]] = []
     for d in dict.fromkeys(designs):
-        hit = _SENSITIVITY_CACHE.get((d, cal, model))
+        with _SENSITIVITY_LOCK:
+            hit = _SENSITIVITY_CACHE.get((d, cal, model))
+            if hit is not None:
+                _SENSITIVITY_CACHE.move_to_end((d, cal, model))
         if hit is not None:
             found[d] = hit
-            _SENSITIVITY_CACHE.move_to_end((d, cal, model))
             continue
         try:
             todo.append((d, variants(d)))
@@ -122,9 +126,11 @@ def _sensitivities(
         for d, vs in todo:
             found[d] = tuple(flat[k : k + len(vs)])
             k += len(vs)
-            _SENSITIVITY_CACHE[(d, cal, model)] = found[d]
-        while len(_SENSITIVITY_CACHE) > SENSITIVITY_CACHE_SIZE:
-            _SENSITIVITY_CACHE.popitem(last=False)
+        with _SENSITIVITY_LOCK:  # (the web app's threads share it)
+            for d, _ in todo:
+                _SENSITIVITY_CACHE[(d, cal, model)] = found[d]
+            while len(_SENSITIVITY_CACHE) > SENSITIVITY_CACHE_SIZE:
+                _SENSITIVITY_CACHE.popitem(last=False)
     return found
 
 
