@@ -100,7 +100,7 @@ def test_a_chunk_gives_the_rows_each_design_gives_alone():
     alone = [evaluate_design(d, 7 + i, 4, PAPER_SUCCESS_RADIUS) for i, d in enumerate(designs)]
     for cache in (predict._cached_model, predict._cached_success_radius, predict._cached_peak):
         cache.cache_clear()
-    robustness._SENSITIVITY_CACHE.clear()
+    robustness._SENSITIVITY_CACHE.cache_clear()
     together = evaluate_chunk(designs, 7, 4, PAPER_SUCCESS_RADIUS)
     assert sum(r["feasible"] for r in alone) >= 5  # the Monte Carlo path is exercised
     for a, b in zip(alone, together):

@@ -11,16 +11,15 @@ same results as one design at a time.
 from __future__ import annotations
 
 import math
-import threading
-from collections import OrderedDict
 from collections.abc import Mapping, Sequence
 from functools import lru_cache
-from typing import TYPE_CHECKING, Any, Generic, TypeAlias, TypedDict, TypeVar, overload
+from typing import TYPE_CHECKING, Any, TypeAlias, TypedDict, overload
 
 import numpy as np
 
 from ppsa_designer.constants import PAPER_FLUX_FIT, ZERO_CELSIUS
 from ppsa_designer.errors import InputError
+from ppsa_designer.io.lru import LruCache
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import Design
 from ppsa_designer.model.section import MODELS, SectionModel, build_section_model
@@ -412,45 +411,9 @@ def hit_test_reached_many(
 
 #: A success radius's cache key: (design, calibration JSON, lamp scale, model, ambient key)
 _RadiusKey: TypeAlias = tuple[Design, str, float, str, float | None]
-_K = TypeVar("_K")
-_V = TypeVar("_V")
 
 
-class _Kept(Generic[_K, _V]):
-    """Values by key, the most recently used ``maxsize`` kept (as functools.lru_cache keeps them),
-    and filled by the batch functions too (an lru_cache cannot be)."""
-
-    def __init__(self, maxsize: int) -> None:
-        self.maxsize = maxsize
-        self._values: OrderedDict[_K, _V] = OrderedDict()
-        self._lock = threading.Lock()
-
-    def get(self, key: _K) -> _V | None:
-        """The cached value (now the most recently used), or None."""
-        with self._lock:
-            v = self._values.get(key)
-            if v is not None:
-                self._values.move_to_end(key)
-            return v
-
-    def put(self, key: _K, value: _V) -> None:
-        """Keep a value, dropping the least recently used beyond ``maxsize``."""
-        with self._lock:
-            self._values[key] = value
-            self._values.move_to_end(key)
-            while len(self._values) > self.maxsize:
-                self._values.popitem(last=False)
-
-    def cache_clear(self) -> None:
-        """Forget every value."""
-        with self._lock:
-            self._values.clear()
-
-    def __len__(self) -> int:
-        return len(self._values)
-
-
-class _RadiusCache(_Kept[_RadiusKey, float]):
+class _RadiusCache(LruCache[_RadiusKey, float]):
     """Success radii [m] by :data:`_RadiusKey`, filled by :func:`success_radii` too."""
 
     def __call__(
@@ -581,7 +544,7 @@ def path_peak_flux_many(
 _PeakKey: TypeAlias = tuple[Design, str, float, str, float | None, float]
 #: Path peaks of the designs seen last (the film checks of the constraints ask for each design's
 #: once per evaluation; 256 entries as the radius cache)
-_cached_peak: _Kept[_PeakKey, dict[str, Any]] = _Kept(maxsize=256)
+_cached_peak: LruCache[_PeakKey, dict[str, Any]] = LruCache(maxsize=256)
 
 
 def _peak_on_paths(
@@ -766,7 +729,7 @@ def response_time(
 #: A pouch response time's cache key: (design, flux [W/m^2], ambient key, pouch correction JSON)
 _ResponseKey: TypeAlias = tuple[Design, float, float | None, str]
 #: Response times of the designs seen last (512: two fluxes for each of the radius cache's 256)
-_cached_response: _Kept[_ResponseKey, float] = _Kept(maxsize=512)
+_cached_response: LruCache[_ResponseKey, float] = LruCache(maxsize=512)
 
 
 def _response_key(

@@ -21,13 +21,12 @@ radius), the probability at nearby offsets, and the offset reached with 90 % pro
 from __future__ import annotations
 
 import math
-import threading
-from collections import OrderedDict
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ppsa_designer.io.lru import LruCache
 from ppsa_designer.io.progress import ProgressHook, Stages
 from ppsa_designer.model.calibration import IDENTITY, Calibration
 from ppsa_designer.model.design import Design
@@ -80,9 +79,8 @@ def variants(design: Design) -> list[Design]:
 
 #: Variant curves of the designs seen last, by (design, calibration JSON, model); 128 entries: more
 #: than the designs one optimiser run sends through the Monte Carlo, and one chunk of explore.
-_SENSITIVITY_CACHE: OrderedDict[tuple[Design, str, str], tuple[CurveSummary, ...]] = OrderedDict()
 SENSITIVITY_CACHE_SIZE = 128
-_SENSITIVITY_LOCK = threading.Lock()
+_SENSITIVITY_CACHE: LruCache[tuple[Design, str, str], tuple[CurveSummary, ...]] = LruCache(SENSITIVITY_CACHE_SIZE)
 
 
 def sensitivities(designs: Sequence[Design], calibration: Calibration, model: str) -> list[tuple[CurveSummary, ...]]:
@@ -108,10 +106,7 @@ def _sensitivities(
     found: dict[Design, tuple[CurveSummary, ...]] = {}
     todo: list[tuple[Design, list[Design]]] = []
     for d in dict.fromkeys(designs):
-        with _SENSITIVITY_LOCK:
-            hit = _SENSITIVITY_CACHE.get((d, cal, model))
-            if hit is not None:
-                _SENSITIVITY_CACHE.move_to_end((d, cal, model))
+        hit = _SENSITIVITY_CACHE.get((d, cal, model))
         if hit is not None:
             found[d] = hit
             continue
@@ -126,11 +121,8 @@ def _sensitivities(
         for d, vs in todo:
             found[d] = tuple(flat[k : k + len(vs)])
             k += len(vs)
-        with _SENSITIVITY_LOCK:  # (the web app's threads share it)
-            for d, _ in todo:
-                _SENSITIVITY_CACHE[(d, cal, model)] = found[d]
-            while len(_SENSITIVITY_CACHE) > SENSITIVITY_CACHE_SIZE:
-                _SENSITIVITY_CACHE.popitem(last=False)
+        for d, _ in todo:
+            _SENSITIVITY_CACHE.put((d, cal, model), found[d])
     return found
 
 

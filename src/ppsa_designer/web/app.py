@@ -23,8 +23,6 @@ import json
 import re
 import shutil
 import tempfile
-import threading
-from collections import OrderedDict
 from collections.abc import Iterator
 from importlib import resources
 from pathlib import Path
@@ -36,6 +34,7 @@ from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
 
+from ppsa_designer.io.lru import LruCache
 from ppsa_designer.web import lib as L
 from ppsa_designer.web.jobs import DEFAULT_WORKERS, ForwardPool, JobManager
 from ppsa_designer.web.worker import refusal_numbers
@@ -399,27 +398,12 @@ async def save_upload(upload: UploadFile, folder: Path, field: str, limit: int) 
     return path
 
 
-class Cache:
+class Cache(LruCache[str, str]):
     """A small thread-safe LRU of forward-model answers keyed by the validated request's JSON."""
 
     def __init__(self, size: int = CACHE_ENTRIES):
+        super().__init__(size)
         self.size = size
-        self._d: OrderedDict[str, str] = OrderedDict()
-        self._lock = threading.Lock()
-
-    def get(self, key: str) -> str | None:
-        with self._lock:
-            v = self._d.get(key)
-            if v is not None:
-                self._d.move_to_end(key)
-            return v
-
-    def put(self, key: str, value: str) -> None:
-        with self._lock:
-            self._d[key] = value
-            self._d.move_to_end(key)
-            while len(self._d) > self.size:
-                self._d.popitem(last=False)
 
 
 def _cache_key(name: str, req: BaseModel) -> str:
