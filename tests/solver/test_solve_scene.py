@@ -33,3 +33,32 @@ def test_scene_robot_index_and_unreachable_scene(tmp_path):
     with pytest.raises(InfeasibleError) as exc:
         design_for_goal(scene_goal(far), Problem(starts=1), confidence=0.9)
     assert "out of reach" in str(exc.value)
+
+
+LATE_TARGET = """shading = "paper"
+[[lamp]]
+position_m = [0.0, 0.0]
+facing = [0.0, -1.0]
+[[robot]]
+base_m = [-1.0, -0.45]
+heading = [1.0, 0.0]
+length_m = 2.0
+[target]
+center_m = [0.5, -0.15]
+size_m = [0.5, 0.3]
+"""
+
+
+def test_a_scene_refusal_never_names_a_margin_above_the_one_needed(tmp_path):
+    # a target past the lamp, missed by turning too early (README, "Targets"): refused, and the
+    # refusal's best margin is below the margin it says is needed (before, a design the search had
+    # evaluated on the way met the requirement, and it was refused all the same)
+    import re
+
+    path = tmp_path / "late.toml"
+    path.write_text(LATE_TARGET, encoding="utf-8")
+    goal = scene_goal(path)
+    with pytest.raises(InfeasibleError) as err:
+        design_for_goal(goal, Problem(), confidence=0.9)
+    needed = float(re.search(r"needed ([0-9.]+)", str(err.value)).group(1))
+    assert err.value.limit < needed

@@ -198,6 +198,17 @@ def design_for_goal(
         evaluations += opt.evaluations
         opt.starts = starts
         opt.evaluations = evaluations
+        met = [e for e in ev.cache.values() if e.ok and all(c.ok for c in e.constraints)]
+        if not opt.feasible and met:
+            # the searches ended elsewhere, but a design they evaluated on the way (a finite-
+            # difference neighbour, a rejected step) meets everything: go on from the best of
+            # them rather than refuse a target a design has been seen to meet
+            again = optimise(ev, warm=min(met, key=lambda e: e.objective).design, starts=1)
+            evaluations += again.evaluations
+            if again.feasible:
+                starts.extend(again.starts)
+                again.starts, again.evaluations = starts, evaluations
+                opt = again
         if not opt.feasible:
             lim = performance_limit(
                 problem, goal, cal, model, growth_speed, evaluator=ev, progress=stages.part(this.hi, 1.0, "refused: ")
