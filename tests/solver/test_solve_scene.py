@@ -1,7 +1,8 @@
-"""Scene targets: the lab-layout example is missed by the paper's robot and reached by a designed one."""
+"""Scene targets: the lab-layout examples are missed by the paper's robot and reached by designed ones."""
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from ppsa_designer.errors import InfeasibleError, InputError
@@ -24,6 +25,22 @@ def test_paper_robot_misses_the_lab_layout_and_a_designed_one_reaches():
     assert out["reach_probability"]["estimate"] >= 0.5
 
 
+def test_a_robot_that_turns_too_early_is_redesigned_at_the_default_confidence():
+    # examples/bench_past_lamp.toml: a target past the lamp, missed by the paper's robot turning
+    # into the lamp too early; the two-sided flux margin lets the search design one that bends
+    # later, and 9 in 10 of the Monte Carlo's robots reach (0.967 measured)
+    goal = scene_goal(EXAMPLE.with_name("bench_past_lamp.toml"))
+    assert scene_flux_margin(paper_design(), goal.scene, 0) < 0
+    out = design_for_goal(goal, Problem(), confidence=0.9)
+    assert scene_flux_margin(out["design"], goal.scene, 0) > 0
+    assert out["reach_probability"]["ci_low"] >= 0.9
+    # and it is the upper end that bounds it: with 1.6 x the light it turns too early and misses
+    from ppsa_designer.sim.predict import scene_robot_reached
+
+    reached = scene_robot_reached(out["design"], goal.scene, 0, flux_gain=np.array([0.8, 1.0, 1.25, 1.6, 4.0]))
+    assert reached.tolist() == [True, True, True, False, False]
+
+
 def test_scene_robot_index_and_unreachable_scene(tmp_path):
     with pytest.raises(InputError) as exc:
         scene_goal(EXAMPLE, robot=3)
@@ -33,32 +50,9 @@ def test_scene_robot_index_and_unreachable_scene(tmp_path):
     with pytest.raises(InfeasibleError) as exc:
         design_for_goal(scene_goal(far), Problem(starts=1), confidence=0.9)
     assert "out of reach" in str(exc.value)
-
-
-LATE_TARGET = """shading = "paper"
-[[lamp]]
-position_m = [0.0, 0.0]
-facing = [0.0, -1.0]
-[[robot]]
-base_m = [-1.0, -0.45]
-heading = [1.0, 0.0]
-length_m = 2.0
-[target]
-center_m = [0.5, -0.15]
-size_m = [0.5, 0.3]
-"""
-
-
-def test_a_scene_refusal_never_names_a_margin_above_the_one_needed(tmp_path):
-    # a target past the lamp, missed by turning too early (README, "Targets"): refused, and the
-    # refusal's best margin is below the margin it says is needed (before, a design the search had
-    # evaluated on the way met the requirement, and it was refused all the same)
+    # a refusal never names a best margin above the one it says is needed (design_for_goal goes on
+    # from any evaluated design that meets everything before it refuses)
     import re
 
-    path = tmp_path / "late.toml"
-    path.write_text(LATE_TARGET, encoding="utf-8")
-    goal = scene_goal(path)
-    with pytest.raises(InfeasibleError) as err:
-        design_for_goal(goal, Problem(), confidence=0.9)
-    needed = float(re.search(r"needed ([0-9.]+)", str(err.value)).group(1))
-    assert err.value.limit < needed
+    needed = re.search(r"needed ([0-9.]+)", str(exc.value))
+    assert needed is not None and exc.value.limit < float(needed.group(1))

@@ -437,10 +437,13 @@ def novec_total(design: Design) -> float:
 def scene_flux_margin(
     design: Design, scene: Scene, robot: int, calibration: Calibration = IDENTITY, model: str = "physics"
 ) -> float:
-    """How much light robot ``robot`` of the scene, built to ``design``, can lose and still reach:
-    ln(1 / g*) with g* the least flux gain (on every lamp) from which it reaches, on the run of
-    reaching gains through 1 (negative when it misses at the scene's own light: ln of the gain it
-    would need). Resolved to ~0.5 % of the gain: 48 gains from 1/4 to 4, then 16 inside the cell."""
+    """How much the light may change, down or up, for robot ``robot`` of the scene, built to
+    ``design``, to still reach: min(ln(1 / g_lo), ln(g_hi)) with [g_lo, g_hi] the run of reaching
+    flux gains (on every lamp) through 1. Less light bends the robot too late; more light can make
+    it turn too early and miss a target past the lamp, so both ends count (a side that reaches to
+    the end of the range counts as ln 4). Negative when it misses at the scene's own light: ln of
+    the gain it would need. Resolved to ~0.5 % of the gain: 48 gains from 1/4 to 4, then 16 inside
+    each end's cell."""
     from ppsa_designer.sim.predict import scene_robot_reached
 
     def reached(gains: FloatArray) -> BoolArray:
@@ -449,24 +452,36 @@ def scene_flux_margin(
     g = np.exp(np.linspace(math.log(0.25), math.log(4.0), 48))
     hit = reached(g)
     i1 = int(np.searchsorted(g, 1.0))  # first gain >= 1
+    top = len(g) - 1
     if not hit.any():
         return -math.log(4.0) - 1.0
-    if hit[min(i1, len(g) - 1)] or (i1 > 0 and hit[i1 - 1]):
-        j = i1 if hit[min(i1, len(g) - 1)] else i1 - 1
+    if hit[min(i1, top)] or (i1 > 0 and hit[i1 - 1]):
+        j1 = i1 if hit[min(i1, top)] else i1 - 1  # a reaching gain beside 1
+        j = j1
         while j > 0 and hit[j - 1]:
             j -= 1
-        if j == 0:
-            return math.log(4.0)
-        lo, hi = g[j - 1], g[j]
-    else:
-        j = int(np.argmax(hit[i1:])) + i1 if hit[i1:].any() else int(np.nonzero(hit)[0][-1])
-        if j < i1:  # reaches only with less light (bends too far otherwise)
-            return -abs(math.log(g[j]))
-        lo, hi = g[j - 1], g[j]
+        k = j1
+        while k < top and hit[k + 1]:
+            k += 1
+        lower = math.log(4.0) if j == 0 else -math.log(_gain_edge(reached, g[j - 1], g[j], rising=True))
+        upper = math.log(4.0) if k == top else math.log(_gain_edge(reached, g[k], g[k + 1], rising=False))
+        return float(min(lower, upper))
+    j = int(np.argmax(hit[i1:])) + i1 if hit[i1:].any() else int(np.nonzero(hit)[0][-1])
+    if j < i1:  # reaches only with less light (bends too far otherwise)
+        return -abs(math.log(g[j]))
+    return float(-math.log(_gain_edge(reached, g[j - 1], g[j], rising=True)))
+
+
+def _gain_edge(reached: Callable[[FloatArray], BoolArray], lo: float, hi: float, *, rising: bool) -> float:
+    """The edge of the reaching gains inside [lo, hi] (16 gains, log-spaced): the least that reaches
+    where ``hi`` reaches and ``lo`` does not (``rising``), else the largest that reaches."""
     fine = np.exp(np.linspace(math.log(lo), math.log(hi), 16))
     hf = reached(fine)
-    k = int(np.argmax(hf)) if hf.any() else len(fine) - 1
-    return float(-math.log(fine[k]))
+    if rising:
+        return float(fine[int(np.argmax(hf))] if hf.any() else fine[-1])
+    miss = ~hf
+    m = int(np.argmax(miss)) if miss.any() else len(fine)
+    return float(fine[max(m - 1, 0)])
 
 
 class Evaluator:
