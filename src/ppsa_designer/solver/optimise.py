@@ -568,7 +568,7 @@ class Evaluator:
                 self.required,
                 "-",
                 "lower",
-                "ln of the light the robot can lose and still reach the scene's target",
+                "ln of how far the light may fall or rise with the robot still reaching the scene's target",
             )
         key = "success_radius" if g.kind == "success_radius" else "curvature"
         unit = "m" if g.kind == "success_radius" else "1/m"
