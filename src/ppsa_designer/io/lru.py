@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import threading
 from collections import OrderedDict
+from collections.abc import Callable, Hashable, Sequence
 from typing import Generic, TypeVar
 
-K = TypeVar("K")
+K = TypeVar("K", bound=Hashable)
 V = TypeVar("V")
 
 
@@ -38,6 +39,24 @@ class LruCache(Generic[K, V]):
             self._values.move_to_end(key)
             while len(self._values) > self.maxsize:
                 self._values.popitem(last=False)
+
+    def get_many(
+        self, keys: Sequence[K], compute: Callable[[list[K]], Sequence[V]], keep: Callable[[V], bool] | None = None
+    ) -> list[V]:
+        """The value of each key: the cached ones looked up, the others (each once) found together by
+        ``compute(missing keys)``, one value per key, and kept unless ``keep`` refuses them."""
+        found: dict[K, V] = {}
+        for k in keys:
+            v = self.get(k)
+            if v is not None:
+                found[k] = v
+        missing = list(dict.fromkeys(k for k in keys if k not in found))
+        if missing:
+            for k, v in zip(missing, compute(missing), strict=True):
+                found[k] = v
+                if keep is None or keep(v):
+                    self.put(k, v)
+        return [found[k] for k in keys]
 
     def cache_clear(self) -> None:
         """Forget every value."""

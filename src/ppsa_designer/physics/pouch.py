@@ -357,7 +357,8 @@ def solve_arc_angle(T: Any, p_gauge: Any, F: Any, design: Any, c: Any, fill: Any
 
 #: The fill-limited angle is found to DRY_ANGLE_RESOLUTION of its bracket [0, theta without the
 #: fill limit] (2^-50: as fine as a float's 52-bit mantissa allows for such a bracket, with room
-#: for the last rounding), in at most DRY_ANGLE_STEPS steps of the Illinois method.
+#: for the last rounding), in at most DRY_ANGLE_STEPS steps of the Illinois method (80: above the 50
+#: halvings a bisection would need, a bound for a slow case; it takes about 10).
 DRY_ANGLE_RESOLUTION = 2.0**-50
 DRY_ANGLE_STEPS = 80
 

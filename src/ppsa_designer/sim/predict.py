@@ -309,10 +309,7 @@ def success_radius(
 ) -> float:
     """Largest hit-test offset [m] that still reaches the target, to 1 mm (cached like the section model:
     the solver's objective, its constraints and the reports ask for the same design's radius)."""
-    cal = calibration or IDENTITY
-    return _cached_success_radius(
-        design, cal.to_json(), float(lamp_scale), model, _ambient_key(design, ambient_temperature)
-    )
+    return success_radii([design], calibration, lamp_scale, model, ambient_temperature)[0]
 
 
 def success_radii(
@@ -337,20 +334,12 @@ def success_radii(
     cal_json = cal.to_json()
     scale = float(lamp_scale)
     keys = [(d, cal_json, scale, model, _ambient_key(d, ambient_temperature)) for d in designs]
-    known: dict[_RadiusKey, float] = {}
-    for key in keys:
-        got = _cached_success_radius.get(key)
-        if got is not None:
-            known[key] = got
-    missing = list(dict.fromkeys(key for key in keys if key not in known))
-    if missing:
+
+    def search(missing: list[_RadiusKey]) -> list[float]:
         models = [_cached_model(key[0], cal_json, model, key[4]) for key in missing]
-        radii = _radii(models, lamp_scale=scale, calibration=_calibration_of(cal_json), errors=errors)
-        for key, r in zip(missing, radii):
-            known[key] = r
-            if not math.isnan(r):
-                _cached_success_radius.put(key, r)
-    return [known[key] for key in keys]
+        return _radii(models, lamp_scale=scale, calibration=_calibration_of(cal_json), errors=errors)
+
+    return _cached_success_radius.get_many(keys, search, keep=lambda r: not math.isnan(r))
 
 
 def hit_test_reached_many(
@@ -413,26 +402,8 @@ def hit_test_reached_many(
 _RadiusKey: TypeAlias = tuple[Design, str, float, str, float | None]
 
 
-class _RadiusCache(LruCache[_RadiusKey, float]):
-    """Success radii [m] by :data:`_RadiusKey`, filled by :func:`success_radii` too."""
-
-    def __call__(
-        self, design: Design, calibration_json: str, lamp_scale: float, model: str, ambient: float | None
-    ) -> float:
-        """The radius of one key, searched (sim.hittest.success_radius) and kept if not cached."""
-        from ppsa_designer.sim.hittest import success_radius as _sr
-
-        key = (design, calibration_json, lamp_scale, model, ambient)
-        got = self.get(key)
-        if got is None:
-            sm = _cached_model(design, calibration_json, model, ambient)
-            got = _sr(sm, lamp_scale=lamp_scale, calibration=_calibration_of(calibration_json))
-            self.put(key, got)
-        return got
-
-
 #: (256 entries, as the section-model cache: more than the ~150 designs one optimiser run evaluates)
-_cached_success_radius = _RadiusCache(maxsize=256)
+_cached_success_radius: LruCache[_RadiusKey, float] = LruCache(maxsize=256)
 
 
 def path_peak_flux(
@@ -514,9 +485,8 @@ def path_peak_flux_many(
         (d, cal_json, float(lamp_scale), model, _ambient_key(d, ambient_temperature), float(o))
         for d, o in zip(designs, off)
     ]
-    found = {k: v for k in keys if (v := _cached_peak.get(k)) is not None}
-    missing = list(dict.fromkeys(k for k in keys if k not in found))
-    if missing:
+
+    def grow(missing: list[_PeakKey]) -> list[dict[str, Any]]:
         stack = SectionStack.from_models([section_model(k[0], cal, model, ambient_temperature) for k in missing])
         res = _hit(
             stack,
@@ -529,15 +499,17 @@ def path_peak_flux_many(
         )
         assert res.path is not None and res.n_points is not None  # recorded
         lamps = [LampArrays.from_lamps([paper_lamp(lamp_scale)], flux_scale=cal.flux_scale, flux_fit=cal.flux_fit)]
-        for j, k in enumerate(missing):
-            found[k] = _peak_on_paths(
+        return [
+            _peak_on_paths(
                 [np.asarray(res.path[j, : int(res.n_points[j])], dtype=float)],
                 lamps,
                 "paper",
                 f"the paper's hit test at offset {k[5]:.3f} m (lamp scale {lamp_scale:g})",
             )
-            _cached_peak.put(k, found[k])
-    return [dict(found[k]) for k in keys]
+            for j, k in enumerate(missing)
+        ]
+
+    return [dict(v) for v in _cached_peak.get_many(keys, grow)]  # (copies: callers may edit them)
 
 
 #: A hit-test path peak's cache key: the radius key and the offset [m]
@@ -766,22 +738,14 @@ def response_times_at_flux(
     if len(fluxes) != len(designs):
         raise InputError("fluxes", fluxes, f"must be one flux per design ({len(designs)})")
     keys = [_response_key(d, q, ambient_temperature, correction) for d, q in zip(designs, fluxes)]
-    found = {k: v for k in keys if (v := _cached_response.get(k)) is not None}
-    missing = list(dict.fromkeys(k for k in keys if k not in found))
-    if missing:
+
+    def integrate(missing: list[_ResponseKey]) -> list[float]:
+        cols = DesignColumns([k[0] for k in missing], column=False)
         corr = dict(correction) if correction else None
         q = np.array([k[1] for k in missing])
-        if len(missing) == 1:
-            times = np.atleast_1d(
-                np.asarray(pouch_response_time(q[0], missing[0][0], ambient_temperature, correction=corr))
-            )
-        else:
-            cols = DesignColumns([k[0] for k in missing], column=False)
-            times = np.asarray(pouch_response_time(q, cols, ambient_temperature, correction=corr), dtype=float)
-        for k, t in zip(missing, times):
-            found[k] = float(t)
-            _cached_response.put(k, float(t))
-    return [found[k] for k in keys]
+        return [float(t) for t in np.asarray(pouch_response_time(q, cols, ambient_temperature, correction=corr))]
+
+    return _cached_response.get_many(keys, integrate)
 
 
 def preview_pose(

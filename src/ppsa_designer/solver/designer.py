@@ -198,8 +198,8 @@ def design_for_goal(
         evaluations += opt.evaluations
         opt.starts = starts
         opt.evaluations = evaluations
-        met = [e for e in ev.cache.values() if e.ok and all(c.ok for c in e.constraints)]
-        if not opt.feasible and met:
+        met = [] if opt.feasible else [e for e in ev.cache.values() if e.ok and all(c.ok for c in e.constraints)]
+        if met:
             # the searches ended elsewhere, but a design they evaluated on the way (a finite-
             # difference neighbour, a rejected step) meets everything: go on from the best of
             # them rather than refuse a target a design has been seen to meet

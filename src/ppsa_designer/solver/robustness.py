@@ -66,15 +66,20 @@ def variants(design: Design) -> list[Design]:
     # that fills its chamber must not make the shorter pitch an invalid design)
     from dataclasses import replace
 
-    tol = TOLERANCES
-    ta0, v0 = design.ambient_temperature_k, design.novec_volume_per_pouch_m3
-    ta_grid = ta0 + tol["ambient_k"] * SENSITIVITY_SIGMAS
-    v_grid = v0 * np.clip(1 + tol["novec_fill_rel"] * SENSITIVITY_SIGMAS, 0.05, None)
+    ta_grid, v_grid = _grids(design)
     return (
         [design.with_changes(ambient_temperature_k=float(t)) for t in ta_grid]
         + [design.with_changes(novec_volume_per_pouch_m3=float(v)) for v in v_grid]
         + [replace(design, pouch_length_m=design.pouch_length_m + d) for d in (PITCH_STEP, -PITCH_STEP)]
     )
+
+
+def _grids(design: Design) -> tuple[np.ndarray, np.ndarray]:
+    """The variants' room temperatures [K] and Novec fills [m^3] (the fills bounded to 5 % of the design's)."""
+    tol = TOLERANCES
+    ta_grid = design.ambient_temperature_k + tol["ambient_k"] * SENSITIVITY_SIGMAS
+    v_grid = design.novec_volume_per_pouch_m3 * np.clip(1 + tol["novec_fill_rel"] * SENSITIVITY_SIGMAS, 0.05, None)
+    return ta_grid, v_grid
 
 
 #: Variant curves of the designs seen last, by (design, calibration JSON, model); 128 entries: more
@@ -135,11 +140,9 @@ def perturbations(
     base = section_model(design, calibration, model)
     q50, ksat = base.half_max_flux, base.saturation_curvature
     var = sensitivities([design], calibration, model)[0]
-    ta0 = design.ambient_temperature_k
-    ta_grid = ta0 + tol["ambient_k"] * SENSITIVITY_SIGMAS
+    ta0, v0 = design.ambient_temperature_k, design.novec_volume_per_pouch_m3
+    ta_grid, v_grid = _grids(design)  # the variants' rooms and fills
     q50_ta = np.array([c.half_max_flux for c in var[:9]])
-    v0 = design.novec_volume_per_pouch_m3
-    v_grid = v0 * np.clip(1 + tol["novec_fill_rel"] * SENSITIVITY_SIGMAS, 0.05, None)
     k_v = np.array([c.saturation_curvature for c in var[9:18]])
     q50_v = np.array([c.half_max_flux for c in var[9:18]])
     plus, minus = var[18], var[19]
